@@ -44,6 +44,7 @@ from dataclasses import dataclass, fields
 import casadi as ca
 import numpy as np
 
+from hvfmu import paper
 from hvfmu.aero.database import AeroDatabase
 from hvfmu.dynamics.kinematics import attitude_kinematics_matrix
 from hvfmu.dynamics.rotational import inertia_tensor
@@ -56,14 +57,14 @@ class NominalModel:
     """The controller's nominal vehicle (defaults: the paper's): inertia [kg m^2], S_ref [m^2],
     L_ref [m], cg_offset [m] (CG aft of the database's moment reference point)."""
 
-    Ixx: float = 100.0
-    Iyy: float = 5600.0
-    Izz: float = 5700.0
+    Ixx: float = paper.IXX
+    Iyy: float = paper.IYY
+    Izz: float = paper.IZZ
     Ixy: float = 0.0
     Ixz: float = 0.0
     Iyz: float = 0.0
-    S_ref: float = 0.446
-    L_ref: float = 0.98
+    S_ref: float = paper.S_REF
+    L_ref: float = paper.L_REF
     cg_offset: float = 0.0
 
     def __post_init__(self) -> None:

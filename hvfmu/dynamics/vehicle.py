@@ -14,6 +14,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from hvfmu import paper
 from hvfmu.aero.database import AeroDatabase
 from hvfmu.dynamics.equations import DERIVED_OUTPUTS, MODEL_PARAMETERS, rate_function, step_function
 
@@ -26,7 +27,6 @@ OUTPUT_NAMES = (
 )  # fmt: skip
 """Sensed output order (units as the state; p_dot..r_dot [rad/s^2], qbar [Pa], heat_flux [W/m^2])."""
 
-_DEG = math.pi / 180.0
 _STATE_TO_OUTPUT = np.array([STATE_NAMES.index(name) for name in OUTPUT_NAMES[:12]])
 
 
@@ -41,28 +41,28 @@ class VehicleParams:
     magnitude [rad/s^2]. Noise std devs: body rates [rad/s], angular accelerations [rad/s^2].
     """
 
-    mass: float = 1200.0
-    Ixx: float = 100.0
-    Iyy: float = 5600.0
-    Izz: float = 5700.0
+    mass: float = paper.MASS
+    Ixx: float = paper.IXX
+    Iyy: float = paper.IYY
+    Izz: float = paper.IZZ
     Ixy: float = 0.0
     Ixz: float = 0.0
     Iyz: float = 0.0
-    S_ref: float = 0.446
-    L_ref: float = 0.98
+    S_ref: float = paper.S_REF
+    L_ref: float = paper.L_REF
     cg_offset: float = 0.0
-    h0: float = 60_000.0
-    V0: float = 4000.0
-    gamma0: float = 0.0
-    psi0: float = 0.0
-    lon0: float = 45.0 * _DEG
-    lat0: float = 30.0 * _DEG
-    alpha0: float = 5.0 * _DEG
-    beta0: float = 5.0 * _DEG
-    sigma0: float = -13.4 * _DEG
-    p0: float = 1.0 * _DEG
-    q0: float = 1.0 * _DEG
-    r0: float = 1.0 * _DEG
+    h0: float = paper.H0
+    V0: float = paper.V0
+    gamma0: float = paper.GAMMA0
+    psi0: float = paper.PSI0
+    lon0: float = paper.LON0
+    lat0: float = paper.LAT0
+    alpha0: float = paper.ALPHA0
+    beta0: float = paper.BETA0
+    sigma0: float = paper.SIGMA0
+    p0: float = paper.RATE0
+    q0: float = paper.RATE0
+    r0: float = paper.RATE0
     aero_enabled: bool = True
     d_bar: float = 0.0
     k_CX: float = 1.0
@@ -93,7 +93,7 @@ class VehicleParams:
         if min(inertia[0, 0] + inertia[1, 1] - inertia[2, 2], inertia[1, 1] + inertia[2, 2] -
                inertia[0, 0], inertia[0, 0] + inertia[2, 2] - inertia[1, 1]) < 0:
             raise ValueError("vehicle inertia (Ixx, Iyy, Izz) violates the triangle inequality")
-        if not -5.0 * _DEG <= self.alpha0 <= 25.0 * _DEG or abs(self.beta0) > 10.0 * _DEG:
+        if not -5.0 * paper.DEG <= self.alpha0 <= 25.0 * paper.DEG or abs(self.beta0) > 10.0 * paper.DEG:
             raise ValueError("vehicle initial alpha0/beta0 outside the aerodynamic envelope")
         if abs(self.gamma0) >= math.pi / 2 or abs(self.lat0) >= math.pi / 2:
             raise ValueError("vehicle gamma0 and lat0 must lie strictly between -90 and 90 deg")

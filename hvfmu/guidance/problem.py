@@ -37,6 +37,7 @@ from typing import Literal
 import casadi as ca
 import numpy as np
 
+from hvfmu import paper
 from hvfmu.aero.database import COEFFICIENTS, AeroDatabase, static_coefficients, tensor_spline
 from hvfmu.atmosphere import us76
 from hvfmu.constants import STANDARD_GRAVITY
@@ -46,7 +47,7 @@ from hvfmu.dynamics.translational import aerodynamic_specific_force, translation
 from hvfmu.dynamics.vehicle import VehicleParams
 from hvfmu.guidance.collocation import OcpBounds, OptimalControlProblem
 
-DEG = math.pi / 180.0
+DEG = paper.DEG
 
 STATE_NAMES = ("h", "lon", "lat", "V", "gamma", "psi", "alpha", "sigma", "alpha_dot", "sigma_dot")
 STATE_UNITS = ("m", "rad", "rad", "m/s", "rad", "rad", "rad", "rad", "rad/s", "rad/s")
@@ -69,14 +70,14 @@ class ReentryProblem:
     """
 
     # initial state, Table I
-    h0: float = 60_000.0
-    V0: float = 4000.0
-    gamma0: float = 0.0
-    psi0: float = 0.0
-    lon0: float = 45.0 * DEG
-    lat0: float = 30.0 * DEG
-    alpha0: float = 5.0 * DEG
-    sigma0: float = -13.4 * DEG
+    h0: float = paper.H0
+    V0: float = paper.V0
+    gamma0: float = paper.GAMMA0
+    psi0: float = paper.PSI0
+    lon0: float = paper.LON0
+    lat0: float = paper.LAT0
+    alpha0: float = paper.ALPHA0
+    sigma0: float = paper.SIGMA0
     # terminal conditions
     terminal: Terminal = "heading"
     hf: float = 30_000.0
