@@ -30,7 +30,7 @@ from pathlib import Path
 from types import ModuleType
 
 from orchestration.errors import ScenarioError
-from orchestration.master import Master, RunOutcome
+from orchestration.master import CLOCKS, Master, RunOutcome
 from orchestration.progress import ProgressBar
 from orchestration.results import Results, write_csv, write_mat, write_summary
 from orchestration.ssp import load_scenario
@@ -71,6 +71,12 @@ coupling:
   --jacobi steps all components from the same values (one step of delay on every
   connection that Gauss-Seidel would pass on within the step). Direct-feedthrough outputs
   are propagated within the step in topological order either way.
+
+clock:
+  --clock multiply (default) forms the communication points as t_k = start + k * h;
+  accumulate as t_k+1 = t_k + h (Ecos's clock); nanoseconds from integer nanoseconds,
+  t_k = k * round(h * 1e9) / 1e9, each step passing h_k = t_k+1 - t_k (libcosim's clock).
+  With --jacobi, the matching clock reproduces those engines' runs (docs/interop.md).
 """
 
 
@@ -91,6 +97,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="communication step size in s (default: from the annotation)")
     parser.add_argument("--jacobi", action="store_true",
                         help="Jacobi coupling instead of Gauss-Seidel")
+    parser.add_argument("--clock", choices=CLOCKS, default="multiply",
+                        help="how the communication points are formed (default multiply: "
+                             "start + k * h; see below)")
     parser.add_argument("--decimation", type=int, metavar="N",
                         help="record every N-th step (and the last; default 1 or the "
                              "annotation's decimation)")
@@ -131,7 +140,7 @@ def _prepare(scenario: Path) -> Path:
 
 
 def _summary(system: CoupledSystem, scenario: Path, outcome: RunOutcome, wall_time: float,
-             sets: Sequence[str], files: dict[str, str]) -> dict:
+             sets: Sequence[str], clock: str, files: dict[str, str]) -> dict:
     results = outcome.results
     return {
         "scenario": str(scenario),
@@ -149,6 +158,7 @@ def _summary(system: CoupledSystem, scenario: Path, outcome: RunOutcome, wall_ti
             "step_size": system.step_size,
             "step_size_source": system.step_size_source,
             "algorithm": system.algorithm,
+            "clock": clock,
             "execution_order": list(system.execution_order),
             "decimation": system.decimation,
             "sets": list(sets),
@@ -178,7 +188,7 @@ def _post_process(out_dir: Path, results: Results, summary: dict) -> str | None:
 def _run(system: CoupledSystem, args: argparse.Namespace, out_dir: Path,
          stop: threading.Event) -> int:
     log = (lambda _line: None) if args.quiet else (lambda line: print(line, file=sys.stderr))
-    with Master(system) as master:
+    with Master(system, clock=args.clock) as master:
         log(f"running {system.name}: {master.planned_steps} steps of {system.step_size!r} s, "
             f"{system.algorithm}, {len(system.components)} components")
         bar = ProgressBar(master.planned_steps, system.start_time, system.step_size) \
@@ -198,7 +208,7 @@ def _run(system: CoupledSystem, args: argparse.Namespace, out_dir: Path,
         files["mat"] = write_mat(outcome.results, mat).name
     else:
         mat.unlink(missing_ok=True)
-    summary = _summary(system, args.scenario, outcome, wall_time, args.set, files)
+    summary = _summary(system, args.scenario, outcome, wall_time, args.set, args.clock, files)
     hook_error = _post_process(out_dir, outcome.results, summary)
     if hook_error:
         summary["post_processing_error"] = hook_error

@@ -1,6 +1,9 @@
 """The fixed-step co-simulation master algorithm.
 
-Time is ``t_k = start + k * h`` for the integer step count ``k`` (never accumulated). A run:
+Time is ``t_k = start + k * h`` for the integer step count ``k`` (never accumulated) unless
+another clock is chosen (:data:`CLOCKS`, to reproduce another engine's communication points
+bit for bit: ``accumulate`` is Ecos's ``t += h``, ``nanoseconds`` libcosim's integer
+nanoseconds). A run:
 
 1. instantiate every component, ``fmi2SetupExperiment``, apply the start values (parameter
    bindings and ``--set``; SSP 1.0 applies them before initialization mode, where FMI 2.0
@@ -28,6 +31,7 @@ cause. A stop request (Ctrl-C) ends it as ``interrupted``.
 
 from __future__ import annotations
 
+import itertools
 import math
 import threading
 from collections.abc import Callable, Sequence
@@ -44,6 +48,14 @@ from orchestration.system import CoupledSystem
 
 MAX_INITIALIZATION_SWEEPS = 50
 _STEP_TOLERANCE = 1e-9
+_NANOSECONDS_PER_SECOND = 1_000_000_000
+
+CLOCKS = ("multiply", "accumulate", "nanoseconds")
+"""How the communication points ``t_k`` and the step sizes ``h_k`` passed to ``fmi2DoStep``
+[s] are formed: ``multiply``: ``t_k = start + k * h``, ``h_k = h`` (the default);
+``accumulate``: ``t_{k+1} = t_k + h`` in double precision, ``h_k = h`` (Ecos);
+``nanoseconds``: integer nanoseconds ``T_k = round(start * 1e9) + k * round(h * 1e9)``,
+``t_k = T_k / 1e9`` correctly rounded, ``h_k = t_{k+1} - t_k`` (libcosim)."""
 
 
 def step_count(start_time: float, stop_time: float, step_size: float) -> int:
@@ -54,6 +66,26 @@ def step_count(start_time: float, stop_time: float, step_size: float) -> int:
     if abs(ratio - nearest) <= _STEP_TOLERANCE * max(1.0, abs(ratio)):
         return max(1, nearest)
     return max(1, math.ceil(ratio))
+
+
+def communication_points(clock: str, start_time: float, step_size: float,
+                         steps: int) -> tuple[np.ndarray, np.ndarray]:
+    """The ``steps + 1`` communication points ``t_0 .. t_steps`` [s] of ``clock`` (one of
+    :data:`CLOCKS`) and the ``steps`` step sizes [s] passed to ``fmi2DoStep``."""
+    if clock == "multiply":
+        return start_time + np.arange(steps + 1) * step_size, np.full(steps, step_size)
+    if clock == "accumulate":
+        sums = itertools.accumulate(itertools.repeat(step_size, steps), initial=start_time)
+        return np.fromiter(sums, dtype=np.float64, count=steps + 1), np.full(steps, step_size)
+    if clock == "nanoseconds":
+        start_ns = round(start_time * _NANOSECONDS_PER_SECOND)
+        step_ns = round(step_size * _NANOSECONDS_PER_SECOND)
+        if step_ns <= 0:
+            raise ValueError(f"clock 'nanoseconds': step size {step_size!r} s is below 1 ns")
+        times = np.array([(start_ns + k * step_ns) / _NANOSECONDS_PER_SECOND
+                          for k in range(steps + 1)])
+        return times, np.diff(times)
+    raise ValueError(f"unknown clock '{clock}' (expected one of {', '.join(CLOCKS)})")
 
 
 @dataclass
@@ -72,12 +104,16 @@ class Master:
 
     ``record`` selects the recorded outputs as ``component.variable`` names (default: all
     outputs, component by component in SSD order; within a component its Real, then Integer,
-    then Boolean outputs, each in model-description order).
+    then Boolean outputs, each in model-description order). ``clock`` is one of
+    :data:`CLOCKS` (default ``multiply``: ``t_k = start + k * h``).
     """
 
-    def __init__(self, system: CoupledSystem, record: Sequence[str] | None = None) -> None:
+    def __init__(self, system: CoupledSystem, record: Sequence[str] | None = None,
+                 clock: str = "multiply") -> None:
         self.system = system
         self.planned_steps = step_count(system.start_time, system.stop_time, system.step_size)
+        self._times, self._step_sizes = communication_points(
+            clock, system.start_time, system.step_size, self.planned_steps)
         self._stores = ValueStores(system.components)
         self._slots = self._recorded_slots(record)
         self._ports: dict[str, ComponentPort] = {}
@@ -129,7 +165,7 @@ class Master:
 
     def _record(self, step: int) -> None:
         row = self._rows
-        self._time[row] = self.system.start_time + step * self.system.step_size
+        self._time[row] = self._times[step]
         if self._record_all:
             self._real_rows[row] = self._stores.real
             if self._stores.discrete.size:
@@ -151,7 +187,7 @@ class Master:
     def _record_snapshot(self) -> None:
         if self._snapshot_step > self._recorded_step:
             row = self._rows
-            self._time[row] = self.system.start_time + self._snapshot_step * self.system.step_size
+            self._time[row] = self._times[self._snapshot_step]
             self._real_rows[row] = self._last_real
             self._discrete_rows[row] = self._last_discrete
             self._rows = row + 1
@@ -177,8 +213,7 @@ class Master:
             port = ComponentPort(component, adapter, self._stores, system.links)
             self._ports[component.name] = port
             adapter.instantiate()
-            adapter.setup_experiment(system.start_time,
-                                     system.start_time + self.planned_steps * system.step_size)
+            adapter.setup_experiment(system.start_time, float(self._times[-1]))
             port.prepare()
         by_component: dict[str, dict[str, tuple[list, list]]] = {}
         for start in system.start_values:
@@ -276,7 +311,7 @@ class Master:
                           self.results())
 
     def _t(self, step: int) -> float:
-        return self.system.start_time + step * self.system.step_size
+        return float(self._times[step])
 
     def _call_failure(self, exc: FMICallException) -> str:
         label = STATUS_LABELS[exc.status] if 0 <= exc.status < len(STATUS_LABELS) else exc.status
@@ -293,7 +328,7 @@ class Master:
               stop: threading.Event | None) -> int:
         """Steps until the stop time or a stop request; returns the steps completed."""
         system = self.system
-        start, h, steps = system.start_time, system.step_size, self.planned_steps
+        times, sizes, steps = self._times.tolist(), self._step_sizes.tolist(), self.planned_steps
         decimation = system.decimation
         ports = self._ports
         order = [ports[n] for n in system.execution_order]
@@ -305,7 +340,7 @@ class Master:
         report_every = max(1, min(1000, steps // 200))
         for k in range(steps):
             self._step = k
-            t = start + k * h
+            t, h = times[k], sizes[k]
             if jacobi:
                 for port in order:
                     self._current = port.name
@@ -330,7 +365,7 @@ class Master:
                 port.exchange()
             self._current = None
             done = k + 1
-            self._check_finite(start + done * h)
+            self._check_finite(times[done])
             if done % decimation == 0 or done == steps:
                 self._record(done)
             elif keep_snapshot:
