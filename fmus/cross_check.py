@@ -1,0 +1,228 @@
+"""``python -m fmus.cross_check [--out DIR]``: FMI cross-check folders for the four FMUs.
+
+Builds the FMUs (:func:`fmus.build.build`) and writes, following the FMI cross-check rules
+(modelica/fmi-cross-check, FMI-CROSS-CHECK-RULES.md, version 4.1), one folder per FMU::
+
+    DIR/fmus/2.0/cs/linux64/hvfmu/<project version>/<Model>/
+        <Model>.fmu        the FMU (git-ignored in the default folder)
+        <Model>_in.csv     input signals at every communication point (not for HvReference)
+        <Model>_ref.opt    StartTime, StopTime, StepSize, RelTol
+        <Model>_ref.csv    the expected outputs
+        README.md          the model, the experiment, what a host needs
+
+``DIR`` (default ``fmus/cross-check``) stands for the root of the cross-check repository; the
+folders below it are the repository's ``fmus/{FMI_Version}/{FMI_Type}/{Platform}/{Tool_Name}/
+{Tool_Version}/{Model_Name}``. The experiments and expected outputs are
+:mod:`fmus.cross_check_experiments` (plain-Python hvfmu, not the FMU). CSV files follow the
+rules' appendix: comma separated, the quoted variable names of modelDescription.xml in the first
+line, "time" first, then one row per communication point of unquoted C floating literals
+(Python's shortest round-trip ``repr``, so a reader gets the exact doubles back), at most 1 MB.
+The output is deterministic: the same sources give byte-identical files.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import math
+import shutil
+import sys
+import tomllib
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import pythonfmu
+
+from fmus.build import DIST, SOURCES, BuildError, build, project_version
+from fmus.cross_check_experiments import STEP_SIZE, Experiment, experiments
+from fmus.staging import ROOT
+
+DEFAULT_ROOT = Path(__file__).resolve().parent / "cross-check"
+"""The committed cross-check tree (its ``.fmu`` files are git-ignored)."""
+
+FMI_VERSION, FMI_TYPE, PLATFORM, TOOL = "2.0", "cs", "linux64", "hvfmu"
+"""The folder's placeholders: the platform the expected outputs were generated and checked on."""
+
+REL_TOL = 1e-6
+"""``RelTol`` of the _ref.opt: the FMUs are fixed-step and ignore the tolerance; the value guides
+the comparison (re-runs here agree bit for bit)."""
+
+MAX_CSV_BYTES = 1_000_000
+"""The rules' size limit of a CSV file."""
+
+RUNTIME_PACKAGES = {
+    "HvVehicle": ("numpy", "scipy", "casadi"),
+    "HvActuator": ("numpy", "scipy"),
+    "HvReference": ("numpy",),
+    "HvController": ("numpy", "scipy", "casadi"),
+}
+"""The third-party packages each FMU's Python code imports (pythonfmu itself is inside the FMU)."""
+
+
+MODELS = tuple(RUNTIME_PACKAGES)
+"""The model identifiers with a cross-check folder."""
+
+
+class CrossCheckError(Exception):
+    """A cross-check folder could not be written."""
+
+
+def model_folder(root: Path, model: str) -> Path:
+    """``root/fmus/2.0/cs/linux64/hvfmu/<version>/<model>``."""
+    return (Path(root) / "fmus" / FMI_VERSION / FMI_TYPE / PLATFORM / TOOL / project_version()
+            / model)  # fmt: skip
+
+
+def _number(value: float, where: str) -> str:
+    if not math.isfinite(value):
+        raise CrossCheckError(f"{where}: {value!r} is not a finite number")
+    return repr(float(value))
+
+
+def csv_text(names: Sequence[str], times: Sequence[float], columns: Sequence[Sequence[float]],
+             where: str) -> str:
+    """A cross-check CSV: quoted names ("time" first), then a row per time (rules, appendix B)."""
+    lines = [",".join(f'"{name}"' for name in ("time", *names))]
+    for k, t in enumerate(times):
+        cells = [_number(t, where)] + [_number(column[k], f"{where} {name}")
+                                       for name, column in zip(names, columns, strict=True)]
+        lines.append(",".join(cells))
+    text = "\n".join(lines) + "\n"
+    if len(text.encode()) > MAX_CSV_BYTES:
+        raise CrossCheckError(f"{where}: {len(text.encode())} bytes, the rules allow {MAX_CSV_BYTES}")
+    return text
+
+
+def opt_text(experiment: Experiment) -> str:
+    """The _ref.opt: the four required keys, one ``Key, value`` per line."""
+    values = {"StartTime": experiment.start, "StopTime": experiment.stop,
+              "StepSize": STEP_SIZE, "RelTol": REL_TOL}  # fmt: skip
+    return "".join(f"{key}, {value!r}\n" for key, value in values.items())
+
+
+def _pins() -> dict[str, str]:
+    """The ``==`` pins of pyproject.toml's dependencies, by package name."""
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+    pins = {}
+    for requirement in project["dependencies"]:
+        name, _, version = requirement.partition("==")
+        pins[name.strip()] = version.strip()
+    return pins
+
+
+def readme_text(experiment: Experiment, description: str) -> str:
+    """The folder's README.md: the model, the experiment, the files, the host requirements."""
+    model = experiment.model
+    pins = _pins()
+    packages = ", ".join(f"{p} {pins[p]}" for p in RUNTIME_PACKAGES[model])
+    inputs = (f"`{model}_in.csv`: the {len(experiment.inputs)} inputs at every communication "
+              "point" if experiment.inputs else "no `_in.csv`: the FMU has no inputs")  # fmt: skip
+    return f"""\
+# {model}: FMI {FMI_VERSION} co-simulation cross-check
+
+{description}.
+
+Exported by `python -m fmus.build` of hvfmu {project_version()} with PythonFMU
+{pythonfmu.__version__} (binaries linux64 and win64; these results: {PLATFORM}). Variables,
+units and behaviour: `docs/fmus.md`; importing into Dymola, OpenModelica, OMSimulator and
+Simulink: `docs/interop_import.md` (both in the hvfmu repository).
+
+## Experiment
+
+StartTime {experiment.start:g} s, StopTime {experiment.stop:g} s, fixed communication step
+StepSize {STEP_SIZE:g} s ({experiment.steps} steps); parameters: the FMU's start values.
+
+{experiment.story}
+
+Inputs: {inputs}, `t_k = StartTime + k StepSize`, no repeated times. The doStep from t_k to
+t_k+1 sees exactly the row of t_k, held over the step (the FMU does not interpolate inputs,
+`canInterpolateInputs="false"`). Changes happen between two rows, so the rules' linear
+interpolation between rows does not alter the values at the communication points: a master
+stepping at StepSize gives the FMU exactly these values.
+
+Outputs: `{model}_ref.csv` holds all {len(experiment.outputs)} outputs (more than the 10 the
+rules recommend, so that the check covers every output). The row of t_0 is read after
+fmi2ExitInitializationMode, the row of t_k+1 after the doStep from t_k by t_k+1 - t_k.
+
+The expected outputs are computed by the plain-Python hvfmu components, not by the FMU, driven
+with that call sequence; `python -m fmus.cross_check` regenerates this folder byte for byte, and
+`tests/fmus/test_cross_check.py` re-runs the FMU with fmpy's simulate_fmu on these files
+(measured: identical to the last bit on linux64).
+
+## Host requirements
+
+The FMU runs its Python inside the host process (pythonfmu):
+
+- CPython 3.11 with {packages} importable;
+- a host that is not itself Python (a Modelica tool, OMSimulator, a C master) must have
+  libpython loaded before it loads the FMU: the binary links no libpython and resolves the
+  Python C API from the process (`dlopen` fails with "undefined symbol: _Py_NoneStruct"
+  otherwise). Linux: `LD_PRELOAD=<prefix>/lib/libpython3.11.so.1.0` and
+  `PYTHONHOME=<prefix>`, `PYTHONPATH=<site-packages holding the packages>` for that
+  interpreter (a virtual environment's site-packages on PYTHONPATH, its base interpreter as
+  PYTHONHOME); Windows: the folder of `python3.dll` and `python311.dll` on `PATH`;
+- Simulink: out-of-process FMU execution, model parameter
+  `DebugExecutionForFMUViaOutOfProcess` = `'on'` (Configuration Parameters > Diagnostics >
+  FMU Import blocks).
+
+## Files
+
+- `{model}.fmu`: the FMU;
+- {inputs};
+- `{model}_ref.opt`: StartTime, StopTime, StepSize, RelTol (the FMU is fixed-step and ignores
+  the tolerance);
+- `{model}_ref.csv`: the expected outputs at every communication point.
+"""
+
+
+def write_model(root: Path, experiment: Experiment, description: str,
+                fmu: Path | None = None) -> Path:
+    """Write one model's folder (with the FMU copied in when ``fmu`` is given); its path."""
+    folder = model_folder(root, experiment.model)
+    folder.mkdir(parents=True, exist_ok=True)
+    model, times = experiment.model, experiment.times
+    where = f"{model} cross-check"
+    files = {f"{model}_ref.opt": opt_text(experiment),
+             f"{model}_ref.csv": csv_text(experiment.outputs, times,
+                                          list(zip(*experiment.expected, strict=True)),
+                                          f"{where} {model}_ref.csv"),
+             "README.md": readme_text(experiment, description)}  # fmt: skip
+    if experiment.inputs:
+        names = list(experiment.inputs)
+        files[f"{model}_in.csv"] = csv_text(names, times, [experiment.inputs[n] for n in names],
+                                            f"{where} {model}_in.csv")
+    for name, text in files.items():
+        (folder / name).write_text(text, encoding="utf-8", newline="\n")
+    if fmu is not None:
+        shutil.copyfile(fmu, folder / f"{model}.fmu")
+    return folder
+
+
+def write(root: Path = DEFAULT_ROOT, fmus: Mapping[str, Path] | None = None) -> list[Path]:
+    """Write the four folders under ``root``; ``fmus`` maps model identifiers to built FMUs to
+    copy in (none copied when None). Returns the folders."""
+    descriptions = {s.model_identifier: importlib.import_module(f"fmus.{s.table_module}")
+                    .TABLE.description for s in SOURCES if s.model_identifier in MODELS}  # fmt: skip
+    return [write_model(root, e, descriptions[e.model], None if fmus is None else fmus[e.model])
+            for e in experiments()]  # fmt: skip
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Command line: build the FMUs into fmus/dist and write the folders under ``--out``."""
+    parser = argparse.ArgumentParser(prog="python -m fmus.cross_check",
+                                     description=__doc__.split("\n")[0])  # fmt: skip
+    parser.add_argument("--out", type=Path, default=DEFAULT_ROOT,
+                        help=f"cross-check repository root (default {DEFAULT_ROOT})")
+    args = parser.parse_args(argv)
+    try:
+        folders = write(args.out, build(DIST, names=MODELS))
+    except (BuildError, CrossCheckError, OSError) as exc:
+        print(f"fmus.cross_check: error: {exc}", file=sys.stderr)
+        return 1
+    for folder in folders:
+        print(folder)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
