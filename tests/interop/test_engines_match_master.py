@@ -1,0 +1,52 @@
+"""The fault scenario under libcosim and under Ecos against our master in Jacobi mode with
+the engine's clock, over 12 s (the fault at 10 s included): the same columns, the same time
+grid, every signal within 1e-9 absolute, and the engine's parameter values equal to ours.
+
+1e-9: the engines and the master evaluate the same FMUs with the same inputs at the same
+communication points, so agreement should be exact; 1e-9 leaves room only for round-off in
+the last bits (the co-simulation matches the plain-Python harness to 3e-15, docs/scenarios.md)
+and is far below any physical effect (the fault changes the fins by ~1e-3 rad within a step).
+Measured: bit-identical (difference 0) for both engines.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tests.interop.interop_support import (
+    ENGINE_CLOCK,
+    ENGINES,
+    engine_command,
+    master_command,
+    max_abs_difference,
+    run_all,
+)
+
+HORIZON = 12.0  # s: 2400 steps, the fault onset at 10 s and 2 s of faulty flight
+TOLERANCE = 1e-9
+FAULT_TIME = 10.0
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_engine_matches_master(fault_archive, tmp_path, engine: str) -> None:
+    outs = {"engine": tmp_path / engine, "master": tmp_path / "master"}
+    runs = run_all({"engine": engine_command(engine, fault_archive, outs["engine"], HORIZON),
+                    "master": master_command(fault_archive, outs["master"], HORIZON,
+                                             ENGINE_CLOCK[engine])}, outs)
+    ours, theirs = runs["master"].results, runs["engine"].results
+    assert theirs.names == ours.names
+    assert theirs.time.tolist() == ours.time.tolist()
+    assert len(ours.time) == round(HORIZON / 0.005) + 1
+    difference, where = max_abs_difference(theirs, ours)
+    assert difference <= TOLERANCE, f"{engine}: {difference!r} at {where}"
+    # the horizon really holds the fault: fin 1's effective deflection is halved after it
+    after = ours.time > FAULT_TIME + 0.01
+    np.testing.assert_allclose(theirs.column("actuator.delta_eff_1")[after],
+                               0.5 * theirs.column("actuator.delta_1")[after], rtol=1e-12)
+    assert np.array_equal(theirs.column("actuator.delta_eff_1")[ours.time <= FAULT_TIME - 0.005],
+                          theirs.column("actuator.delta_1")[ours.time <= FAULT_TIME - 0.005])
+    # every start value our master applied is what the engine holds (component bindings;
+    # the system-level paper.ssv equals the FMUs' start values, see test_engine_probe.py)
+    assert runs["engine"].summary["parameters_read_back"] == \
+        runs["master"].summary["settings"]["parameters"]
