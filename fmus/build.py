@@ -1,9 +1,11 @@
 """The FMU build: ``python -m fmus.build [--force] [--dist DIR] [MODEL ...]``.
 
-Writes ``fmus/dist/<ModelIdentifier>.fmu`` for HvVehicle, HvActuator, HvReference and
-HvController. Each FMU holds pythonfmu's binaries (renamed to the model identifier), the
-slave module, renamed copies of the hvfmu and fmus modules it imports and its data
-(:mod:`fmus.staging`), and the completed modelDescription.xml (:mod:`fmus.model_description`).
+Writes ``fmus/dist/<ModelIdentifier>.fmu`` for the FMI 2.0 FMUs HvVehicle, HvActuator,
+HvReference and HvController (pythonfmu) and the FMI 3.0 FMU HvActuatorFmi3 (pythonfmu3). Each
+FMU holds its library's binaries (renamed to the model identifier), the slave module, renamed
+copies of the hvfmu and fmus modules it imports and its data (:mod:`fmus.staging`), and the
+completed modelDescription.xml (:mod:`fmus.model_description`,
+:mod:`fmus.model_description_fmi3`).
 
 Deterministic: the same inputs give a byte-identical FMU (sorted members, fixed dates and
 permissions, a GUID derived from the inputs, no generation time). An FMU is rebuilt only when
@@ -37,11 +39,12 @@ from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 
 import pythonfmu
+import pythonfmu3
 from lxml import etree
 
-from fmus.model_description import complete
+from fmus import model_description, model_description_fmi3
 from fmus.resource_files import AERO_DATABASE, REFERENCE_TRAJECTORY
-from fmus.staging import ROOT, FmuSource, resources
+from fmus.staging import ROOT, RUNTIMES, FmuSource, resources
 
 DIST = Path(__file__).resolve().parent / "dist"
 """Where the FMUs are written (git-ignored)."""
@@ -57,10 +60,19 @@ SOURCES = (
     FmuSource("HvController", "hv_controller_slave", "controller_variables",
               ((AERO_DATABASE, _DATA / "aero_database.json"),)),
 )  # fmt: skip
-"""The four FMUs: model identifier, slave module, variable table module, data files."""
+"""The four FMI 2.0 FMUs: model identifier, slave module, variable table module, data files."""
 
-_BINARIES = Path(pythonfmu.__file__).resolve().parent / "resources" / "binaries"
-_BUILD_CODE = ("build.py", "model_description.py", "staging.py")
+FMI3_SOURCES = (
+    FmuSource("HvActuatorFmi3", "hv_actuator_fmi3_slave", "actuator_fmi3_variables",
+              fmi_version="3.0"),
+)  # fmt: skip
+"""The FMI 3.0 FMUs: the actuator bank's twin of HvActuator."""
+
+_TOOLS = {"2.0": ("PythonFMU", pythonfmu.__version__), "3.0": ("PythonFMU3", pythonfmu3.__version__)}
+_BUILD_CODE = {"2.0": ("build.py", "model_description.py", "staging.py"),
+               "3.0": ("build.py", "model_description.py", "model_description_fmi3.py",
+                       "staging.py")}  # fmt: skip
+_DESCRIBERS = {"2.0": "fmus.model_description", "3.0": "fmus.model_description_fmi3"}
 _FIXED_DATE = (1980, 1, 1, 0, 0, 0)
 _SSP_SKIPPED = {"__pycache__", ".DS_Store"}
 
@@ -84,12 +96,18 @@ def project_version() -> str:
     return importlib.metadata.version("hvfmu")
 
 
-def _binaries(model_identifier: str) -> dict[str, bytes]:
-    members = {}
-    for path in sorted(_BINARIES.rglob("*")):
+def all_sources() -> tuple[FmuSource, ...]:
+    """Every FMU the build knows: the FMI 2.0 ones, then the FMI 3.0 ones."""
+    return SOURCES + FMI3_SOURCES
+
+
+def _binaries(source: FmuSource) -> dict[str, bytes]:
+    members, binaries = {}, RUNTIMES[source.fmi_version] / "resources" / "binaries"
+    for path in sorted(binaries.rglob("*")):
         if path.suffix in (".so", ".dll", ".dylib"):
-            platform = path.parent.relative_to(_BINARIES).as_posix()
-            members[f"binaries/{platform}/{model_identifier}{path.suffix}"] = path.read_bytes()
+            platform = path.parent.relative_to(binaries).as_posix()
+            members[f"binaries/{platform}/{source.model_identifier}{path.suffix}"] = (
+                path.read_bytes())
     return members
 
 
@@ -97,11 +115,11 @@ def _inputs(source: FmuSource) -> tuple[dict[str, bytes], str]:
     """Every member but modelDescription.xml, and the GUID: a hash of the members, the build's
     own code, the tool versions and the project version."""
     members = {f"resources/{name}": data for name, data in resources(source).items()}
-    members.update(_binaries(source.model_identifier))
+    members.update(_binaries(source))
     digest = hashlib.sha256()
-    stamp = [source.model_identifier, project_version(), pythonfmu.__version__,
+    stamp = [source.model_identifier, project_version(), _TOOLS[source.fmi_version][1],
              ".".join(map(str, etree.LXML_VERSION))]  # fmt: skip
-    for name in _BUILD_CODE:
+    for name in _BUILD_CODE[source.fmi_version]:
         stamp.append(hashlib.sha256((Path(__file__).parent / name).read_bytes()).hexdigest())
     for name in sorted(members):
         stamp.append(f"{name}:{hashlib.sha256(members[name]).hexdigest()}")
@@ -118,19 +136,28 @@ def _guid_of(fmu: Path) -> str | None:
 
 
 def _raw_descriptions(staged: dict[str, tuple[Path, FmuSource]]) -> dict[str, str]:
-    """pythonfmu's descriptions, generated in a fresh interpreter (see fmus.model_description)."""
-    arguments = []
-    for directory, source in staged.values():
-        arguments += [str(directory), source.slave_module, source.model_identifier]
+    """pythonfmu's and pythonfmu3's descriptions, generated in a fresh interpreter per FMI
+    version (see fmus.model_description)."""
     path = os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])
     env = dict(os.environ, PYTHONPATH=path)
-    done = subprocess.run(
-        [sys.executable, "-m", "fmus.model_description", *arguments],
-        cwd=ROOT, env=env, capture_output=True, text=True, check=False,
-    )  # fmt: skip
-    if done.returncode != 0:
-        raise BuildError(f"pythonfmu could not describe the slaves:\n{done.stderr.strip()}")
-    by_directory = json.loads(done.stdout)
+    by_directory: dict[str, str] = {}
+    for version, describer in _DESCRIBERS.items():
+        arguments = []
+        for directory, source in staged.values():
+            if source.fmi_version == version:
+                arguments += [str(directory), source.slave_module]
+                if version == "2.0":
+                    arguments.append(source.model_identifier)
+        if not arguments:
+            continue
+        done = subprocess.run(
+            [sys.executable, "-m", describer, *arguments],
+            cwd=ROOT, env=env, capture_output=True, text=True, check=False,
+        )  # fmt: skip
+        if done.returncode != 0:
+            tool = _TOOLS[version][0]
+            raise BuildError(f"{tool} could not describe the slaves:\n{done.stderr.strip()}")
+        by_directory.update(json.loads(done.stdout))
     return {name: by_directory[str(directory)] for name, (directory, _) in staged.items()}
 
 
@@ -158,13 +185,14 @@ def build(
     dist: Path = DIST, force: bool = False, names: Iterable[str] | None = None, log: Log = _stderr
 ) -> dict[str, Path]:
     """Bring the FMUs (all, or those named) in ``dist`` up to date; their paths by name."""
-    wanted = set(names) if names is not None else {s.model_identifier for s in SOURCES}
-    unknown = wanted - {s.model_identifier for s in SOURCES}
+    sources = all_sources()
+    wanted = set(names) if names is not None else {s.model_identifier for s in sources}
+    unknown = wanted - {s.model_identifier for s in sources}
     if unknown:
         raise BuildError(f"unknown FMU(s): {', '.join(sorted(unknown))}")
     dist = Path(dist)
     paths, stale = {}, {}
-    for source in SOURCES:
+    for source in sources:
         if source.model_identifier not in wanted:
             continue
         for resource, data in source.data:
@@ -189,10 +217,11 @@ def build(
                     target.write_bytes(data)
             staged[name] = (directory, source)
         raw = _raw_descriptions(staged)
-    tool = f"hvfmu fmus.build {project_version()} (PythonFMU {pythonfmu.__version__})"
     for name, (source, members, guid) in stale.items():
         table = importlib.import_module(f"fmus.{source.table_module}").TABLE
-        description = complete(raw[name], table, guid, tool, project_version())
+        tool = "hvfmu fmus.build {} ({} {})".format(project_version(), *_TOOLS[source.fmi_version])
+        completer = model_description_fmi3 if source.fmi_version == "3.0" else model_description
+        description = completer.complete(raw[name], table, guid, tool, project_version())
         _write_zip(paths[name], {**members, "modelDescription.xml": description})
     seconds = time.perf_counter() - started
     log(f"fmus.build: built {', '.join(stale)} in {dist} ({seconds:.1f} s)")
@@ -201,7 +230,7 @@ def build(
 
 def _referenced_fmus(ssd: Path) -> set[str]:
     """Our FMUs that the SystemStructure.ssd names as ``resources/<ModelIdentifier>.fmu``."""
-    ours = {s.model_identifier for s in SOURCES}
+    ours = {s.model_identifier for s in all_sources()}
     found = set()
     for element in etree.parse(str(ssd)).iter():
         source = element.get("source") if isinstance(element.tag, str) else None
@@ -266,7 +295,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Command line: build the FMUs (all by default) into fmus/dist or ``--dist``."""
     summary = __doc__.split("\n")[0]
     parser = argparse.ArgumentParser(prog="python -m fmus.build", description=summary)
-    parser.add_argument("models", nargs="*", help="model identifiers (default: all four)")
+    parser.add_argument("models", nargs="*", help="model identifiers (default: all five)")
     parser.add_argument("--force", action="store_true", help="rebuild even if up to date")
     parser.add_argument("--dist", type=Path, default=DIST, help=f"output folder (default {DIST})")
     args = parser.parse_args(argv)

@@ -39,11 +39,14 @@ class ModelDescriptionError(Exception):
     """pythonfmu's description and the variable table disagree."""
 
 
-def _number(value: float | int) -> str:
+def xml_number(value: float | int) -> str:
+    """A number as written in XML: floats exactly (``repr``), integers as they are."""
     return repr(float(value)) if isinstance(value, float) else str(value)
 
 
-def _unit_definitions(table: VariableTable) -> etree._Element:
+def unit_definitions(table: VariableTable) -> etree._Element:
+    """``UnitDefinitions`` of the units the table uses, with their display units (the same
+    element in FMI 2.0 and 3.0)."""
     definitions = etree.Element("UnitDefinitions")
     for name in sorted({v.unit for v in table.variables if v.unit is not None}):
         unit = UNITS[name]
@@ -79,7 +82,7 @@ def _complete_variables(root: etree._Element, table: VariableTable) -> None:
             ("max", variable.maximum),
         ):
             if value is not None:
-                typed.set(attribute, value if isinstance(value, str) else _number(value))
+                typed.set(attribute, value if isinstance(value, str) else xml_number(value))
 
 
 def _model_structure(table: VariableTable) -> etree._Element:
@@ -111,7 +114,7 @@ def complete(
     for stale in ("UnitDefinitions", "DefaultExperiment", "ModelStructure"):
         for element in root.findall(stale):
             root.remove(element)
-    root.find("CoSimulation").addnext(_unit_definitions(table))
+    root.find("CoSimulation").addnext(unit_definitions(table))
     experiment = etree.Element(
         "DefaultExperiment", startTime="0.0", stepSize=repr(COMMUNICATION_STEP)
     )

@@ -7,7 +7,8 @@ therefore carries its own copies under names of its own: for ``HvVehicle`` the s
 and every absolute ``hvfmu``/``fmus`` import in the copied sources is rewritten to them. Only the
 modules the slave reaches through its imports are copied (found by reading the imports, not by
 importing). The embedded ``pythonfmu`` runtime keeps its name: it is pythonfmu's own, identical in
-every FMU built with the same pythonfmu, as pythonfmu's own builder does it.
+every FMU built with the same pythonfmu, as pythonfmu's own builder does it. An FMI 3.0 FMU
+(``fmi_version`` "3.0") embeds ``pythonfmu3`` instead, a package of another name.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pythonfmu
+import pythonfmu3
 
 ROOT = Path(__file__).resolve().parent.parent
 """The folder holding the ``hvfmu`` and ``fmus`` packages."""
@@ -25,7 +27,10 @@ ROOT = Path(__file__).resolve().parent.parent
 LIBRARIES = ("hvfmu", "fmus")
 """The project packages a slave may import; each FMU carries renamed copies."""
 
-_PYTHONFMU = Path(pythonfmu.__file__).resolve().parent
+RUNTIMES = {"2.0": Path(pythonfmu.__file__).resolve().parent,
+            "3.0": Path(pythonfmu3.__file__).resolve().parent}
+"""The embedded runtime package per FMI version (pythonfmu 0.7.0, pythonfmu3 0.3.4)."""
+
 _IMPORT_CALLS = {"import_module", "__import__", "files", "find_spec"}
 
 
@@ -35,13 +40,15 @@ class StagingError(Exception):
 
 @dataclass(frozen=True)
 class FmuSource:
-    """Where an FMU comes from: its slave module in ``fmus/``, its variable table's module and
-    its data files (resource file name -> file in the repository)."""
+    """Where an FMU comes from: its slave module in ``fmus/``, its variable table's module, its
+    data files (resource file name -> file in the repository) and its FMI version ("2.0":
+    pythonfmu, "3.0": pythonfmu3)."""
 
     model_identifier: str
     slave_module: str
     table_module: str
     data: tuple[tuple[str, Path], ...] = ()
+    fmi_version: str = "2.0"
 
     @property
     def prefix(self) -> str:
@@ -177,8 +184,9 @@ def resources(source: FmuSource) -> dict[str, bytes]:
             relative = path.relative_to(ROOT).as_posix()
             member = f"{source.prefix}_{relative}"
         members[member] = text.encode("utf-8")
-    for path in sorted(_PYTHONFMU.glob("*.py")):
-        members[f"pythonfmu/{path.name}"] = path.read_bytes()
+    runtime = RUNTIMES[source.fmi_version]
+    for path in sorted(runtime.glob("*.py")):
+        members[f"{runtime.name}/{path.name}"] = path.read_bytes()
     members["slavemodule.txt"] = source.slave_module.encode("ascii")
     for name, path in source.data:
         members[name] = path.read_bytes()

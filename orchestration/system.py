@@ -21,7 +21,7 @@ from orchestration.feedthrough import (
     PropagationPlan,
     plan_propagation,
 )
-from orchestration.fmi import FmuPackage, open_fmu
+from orchestration.fmi import FMI3_AS_FMI2, FmuPackage, open_fmu
 from orchestration.ssp import ParameterValue, Scenario
 from orchestration.units import UnitDefinition, conversion, read_fmi_units
 
@@ -32,7 +32,8 @@ _CONNECTABLE = ("Real", "Integer", "Boolean")
 
 @dataclass(frozen=True)
 class Variable:
-    """One FMU model variable (FMI 2.0 scalar)."""
+    """One FMU model variable (FMI 2.0 scalar; an FMI 3.0 Float64, Int32, Boolean or String
+    under its FMI 2.0 type name, other FMI 3.0 types under their own)."""
 
     name: str
     reference: int
@@ -113,10 +114,11 @@ class CoupledSystem:
 def _component(name: str, package: FmuPackage) -> tuple[Component, FeedthroughComponent]:
     description = package.model_description
     variables: dict[str, Variable] = {}
+    types = FMI3_AS_FMI2 if description.fmiVersion == "3.0" else {}
     for v in description.modelVariables:
         unit = v.unit or (v.declaredType.unit if v.declaredType is not None else None)
-        variables[v.name] = Variable(v.name, v.valueReference, v.type, v.causality,
-                                     v.variability, v.initial, unit)
+        variables[v.name] = Variable(v.name, v.valueReference, types.get(v.type, v.type),
+                                     v.causality, v.variability, v.initial, unit)
     inputs = tuple(v for v in variables.values() if v.causality == "input")
     outputs = tuple(v for v in variables.values() if v.causality == "output")
     input_names = frozenset(v.name for v in inputs)
