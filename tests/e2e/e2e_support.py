@@ -22,7 +22,7 @@ SSP_DIR = REPO / "ssp"
 RUN = REPO / "orchestration" / "run.py"
 COMPARE = REPO / "orchestration" / "compare.py"
 SCENARIOS = ("nominal", "disturbance-0.01", "disturbance-0.1", "ndi-tw-2k", "fault",
-             "fault-noise")  # fmt: skip
+             "fault-noise", "fault-fmi3")  # fmt: skip
 COMPONENTS = ("reference", "controller", "actuator", "vehicle")
 
 SSD_NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",

@@ -25,6 +25,8 @@ TABLES = {"vehicle": VEHICLE, "actuator": ACTUATOR, "controller": CONTROLLER,
           "reference": REFERENCE}
 SOURCES = {"vehicle": "resources/HvVehicle.fmu", "actuator": "resources/HvActuator.fmu",
            "controller": "resources/HvController.fmu", "reference": "resources/HvReference.fmu"}
+FMI3_ACTUATOR = {"fault-fmi3": "resources/HvActuatorFmi3.fmu"}
+"""Scenarios whose actuator is the FMI 3.0 FMU (same variables as HvActuator)."""
 PAPER_NOISE = {"vehicle.noise_rate_std": 0.001, "vehicle.noise_accel_std": 0.01,
                "actuator.noise_std": 0.01}
 
@@ -72,7 +74,8 @@ def test_scenario_flies_the_whole_reference_trajectory(name):
 def test_scenario_wires_the_four_components_by_the_contract(name):
     tree = ssd_tree(name)
     components = tree.findall("ssd:System/ssd:Elements/ssd:Component", SSD_NS)
-    assert {c.get("name"): c.get("source") for c in components} == SOURCES
+    expected = dict(SOURCES, actuator=FMI3_ACTUATOR.get(name, SOURCES["actuator"]))
+    assert {c.get("name"): c.get("source") for c in components} == expected
     connections = {(c.get("startElement"), c.get("startConnector"), c.get("endElement"),
                     c.get("endConnector"))
                    for c in tree.findall("ssd:System/ssd:Connections/ssd:Connection", SSD_NS)}
@@ -127,6 +130,7 @@ CASES = {
     "ndi-tw-2k": _case(d_bar=0.1, law="NDI-TW", gain_scale=2.0),
     "fault": _case(d_bar=0.1, fault=True),
     "fault-noise": _case(d_bar=0.1, fault=True, noise=True),
+    "fault-fmi3": _case(d_bar=0.1, fault=True),
 }
 
 
