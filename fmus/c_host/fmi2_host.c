@@ -319,24 +319,42 @@ static char *file_uri(const char *absolute_path) {
     return uri;
 }
 
-static void write_row(FILE *out, double time, const Fmi2 *fmi, fmi2Component c, const Model *model,
-                      const size_t *outputs, size_t n_outputs) {
+/* The recorded outputs: every Real, Integer and Boolean output, fetched with one fmi2Get<Type>
+ * call per type and step (as a tool does), printed in model-description order. */
+typedef struct {
+    const Variable *variables[MAX_VARIABLES];
+    size_t count;
+    fmi2ValueReference vrs[3][MAX_VARIABLES]; /* per type T_REAL, T_INTEGER, T_BOOLEAN */
+    size_t n[3];
+} Outputs;
+
+static void collect_outputs(const Model *model, Outputs *o) {
+    memset(o, 0, sizeof *o);
+    for (size_t i = 0; i < model->count; i++) {
+        const Variable *v = &model->variables[i];
+        if (strcmp(v->causality, "output") != 0 || v->type == T_STRING) continue;
+        o->variables[o->count++] = v;
+        o->vrs[v->type][o->n[v->type]++] = v->vr;
+    }
+}
+
+static void write_row(FILE *out, double time, const Fmi2 *fmi, fmi2Component c, const Outputs *o) {
+    static fmi2Real reals[MAX_VARIABLES];
+    static fmi2Integer integers[MAX_VARIABLES];
+    static fmi2Boolean booleans[MAX_VARIABLES];
+    if (o->n[T_REAL]) check(fmi->GetReal(c, o->vrs[T_REAL], o->n[T_REAL], reals), "fmi2GetReal", time);
+    if (o->n[T_INTEGER])
+        check(fmi->GetInteger(c, o->vrs[T_INTEGER], o->n[T_INTEGER], integers), "fmi2GetInteger", time);
+    if (o->n[T_BOOLEAN])
+        check(fmi->GetBoolean(c, o->vrs[T_BOOLEAN], o->n[T_BOOLEAN], booleans), "fmi2GetBoolean", time);
+    size_t next[3] = {0, 0, 0};
     fprintf(out, "%.17g", time);
-    for (size_t k = 0; k < n_outputs; k++) {
-        const Variable *v = &model->variables[outputs[k]];
-        if (v->type == T_REAL) {
-            fmi2Real value;
-            check(fmi->GetReal(c, &v->vr, 1, &value), "fmi2GetReal", time);
-            fprintf(out, ",%.17g", value);
-        } else if (v->type == T_INTEGER) {
-            fmi2Integer value;
-            check(fmi->GetInteger(c, &v->vr, 1, &value), "fmi2GetInteger", time);
-            fprintf(out, ",%d", value);
-        } else {
-            fmi2Boolean value;
-            check(fmi->GetBoolean(c, &v->vr, 1, &value), "fmi2GetBoolean", time);
-            fprintf(out, ",%d", value ? 1 : 0);
-        }
+    for (size_t k = 0; k < o->count; k++) {
+        VarType type = o->variables[k]->type;
+        size_t j = next[type]++;
+        if (type == T_REAL) fprintf(out, ",%.17g", reals[j]);
+        else if (type == T_INTEGER) fprintf(out, ",%d", integers[j]);
+        else fprintf(out, ",%d", booleans[j] ? 1 : 0);
     }
     fputc('\n', out);
 }
@@ -381,11 +399,8 @@ int main(int argc, char **argv) {
             settings[n_settings++] = parse_setting(&model, argv[i], xml_path);
         }
     }
-    static size_t outputs[MAX_VARIABLES];
-    size_t n_outputs = 0;
-    for (size_t i = 0; i < model.count; i++)
-        if (strcmp(model.variables[i].causality, "output") == 0 && model.variables[i].type != T_STRING)
-            outputs[n_outputs++] = i;
+    static Outputs outputs;
+    collect_outputs(&model, &outputs);
 
     /* RTLD_NOW: an unresolvable symbol (libpython's, for a pythonfmu FMU) fails here, not later. */
     snprintf(library_path, sizeof library_path, "%s/binaries/linux64/%s.so", directory, model.model_identifier);
@@ -424,13 +439,13 @@ int main(int argc, char **argv) {
     check(fmi.ExitInitializationMode(c), "fmi2ExitInitializationMode", 0.0);
 
     fputs("time", out);
-    for (size_t k = 0; k < n_outputs; k++) fprintf(out, ",%s", model.variables[outputs[k]].name);
+    for (size_t k = 0; k < outputs.count; k++) fprintf(out, ",%s", outputs.variables[k]->name);
     fputc('\n', out);
-    write_row(out, 0.0, &fmi, c, &model, outputs, n_outputs);
+    write_row(out, 0.0, &fmi, c, &outputs);
     for (long k = 0; k < steps; k++) {
         double time = (double)k * step, next = (double)(k + 1) * step;
         check(fmi.DoStep(c, time, next - time, fmi2True), "fmi2DoStep", time);
-        write_row(out, next, &fmi, c, &model, outputs, n_outputs);
+        write_row(out, next, &fmi, c, &outputs);
     }
     check(fmi.Terminate(c), "fmi2Terminate", stop_time);
     fmi.FreeInstance(c);
