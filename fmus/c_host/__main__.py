@@ -4,7 +4,7 @@
     python -m fmus.c_host --print-env
 
 The host arguments (``name=value``, ``#vr=value``, ``--out results.csv``, ``--exit-normally``)
-go to the C program unchanged; its exit status is this command's. ``--print-env`` prints the two
+go to the C program unchanged; its exit status is this command's. ``--print-env`` prints the three
 ``export`` lines that set up a shell to run a compiled ``fmi2_host`` (or any C host) by hand.
 """
 
@@ -36,8 +36,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(error, file=sys.stderr)
         return 2
     if options.print_env:
-        print(f"export LD_PRELOAD={shlex.quote(environment['LD_PRELOAD'])}")
-        print(f'export PATH={shlex.quote(str(Path(sys.executable).parent))}:"$PATH"')
+        for name in ("LD_PRELOAD", "PYTHONHOME", "PYTHONPATH"):
+            print(f"export {name}={shlex.quote(environment[name])}")
         return 0
     if options.fmu is None:
         parser.error("an FMU (.fmu or unzipped folder) is required")

@@ -1,15 +1,16 @@
 """Compile ``fmi2_host.c`` with the system C compiler and run it in the environment a pythonfmu FMU
 needs in a process that is not Python (docs/interop_chost.md, "A non-Python host").
 
-The environment is what this module adds to the caller's; the C program itself knows nothing
-about Python:
+The environment is what this module adds to the caller's (the recipe of docs/interop_import.md);
+the C program itself knows nothing about Python:
 
 - ``LD_PRELOAD`` = this interpreter's ``libpython3.X.so.1.0``: the FMU's binary leaves every
   ``Py*`` symbol undefined, so without it ``dlopen`` fails (``undefined symbol: _Py_NoneStruct``);
-- ``PATH`` led by the folder of this interpreter's ``python3``: pythonfmu 0.7.0 calls
-  ``Py_Initialize`` with the default program name ``python3``, which CPython looks up on
-  ``PATH``; a virtualenv's ``python3`` brings its ``pyvenv.cfg`` and so its site-packages
-  (numpy, scipy, casadi). This is what ``source <venv>/bin/activate`` does.
+- ``PYTHONHOME`` = the installation that libpython belongs to (``sys.base_prefix``, never a
+  virtualenv, which holds no standard library): pythonfmu 0.7.0 calls ``Py_Initialize`` with the
+  default program name ``python3``, and without a home CPython derives its prefix from whichever
+  ``python3`` comes first on ``PATH``;
+- ``PYTHONPATH`` led by this interpreter's site-packages (numpy, scipy, casadi).
 """
 
 from __future__ import annotations
@@ -70,14 +71,15 @@ def libpython() -> Path:
 
 
 def host_environment(base: Mapping[str, str] | None = None) -> dict[str, str]:
-    """``base`` (default: this process's environment) plus LD_PRELOAD and PATH as above."""
+    """``base`` (default: this process's environment) plus LD_PRELOAD, PYTHONHOME and PYTHONPATH."""
     environment = dict(os.environ if base is None else base)
-    python_bin = Path(sys.executable).parent
-    if not (python_bin / "python3").exists():
-        raise RuntimeError(f"fmus.c_host: no python3 beside {sys.executable} for the embedded interpreter")
     preload = [str(libpython())] + [p for p in environment.get("LD_PRELOAD", "").split(":") if p]
     environment["LD_PRELOAD"] = ":".join(preload)
-    environment["PATH"] = os.pathsep.join(filter(None, (str(python_bin), environment.get("PATH"))))
+    homes = dict.fromkeys([sys.base_prefix, sys.base_exec_prefix])  # "prefix[:exec_prefix]"
+    environment["PYTHONHOME"] = ":".join(homes)
+    packages = dict.fromkeys([sysconfig.get_path("purelib"), sysconfig.get_path("platlib")])
+    path = [*packages, *(p for p in environment.get("PYTHONPATH", "").split(os.pathsep) if p)]
+    environment["PYTHONPATH"] = os.pathsep.join(path)
     return environment
 
 

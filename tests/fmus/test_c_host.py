@@ -7,7 +7,6 @@ prints with %.17g (a lossless round trip), so their outputs must be equal bit fo
 from __future__ import annotations
 
 import csv
-import os
 import subprocess
 from pathlib import Path
 
@@ -90,17 +89,15 @@ def test_without_the_preload_dlopen_fails_in_one_line(host, fmu_dir):
     assert "HvActuator.so: undefined symbol: " in lines[0] and "Py" in lines[0].rsplit(":", 1)[1]
 
 
-def test_without_the_venv_on_path_the_vehicle_misses_casadi(host, fmu_dir):
-    """PATH without the virtualenv: the embedded interpreter starts from whatever python3 PATH
-    gives (here none), so it falls back to libpython's build prefix, whose site-packages need
-    not hold casadi. Skipped where that base Python has casadi itself."""
-    base = {k: v for k, v in os.environ.items() if k not in ("PATH", "PYTHONPATH", "PYTHONHOME")}
-    environment = host_environment(base)
-    environment["PATH"] = "/nonexistent"
-    probe = subprocess.run([str(Path(environment["LD_PRELOAD"]).parents[1] / "bin" / "python3"),
-                            "-c", "import casadi"], capture_output=True)  # fmt: skip
+def test_without_pythonpath_the_vehicle_misses_casadi(host, fmu_dir):
+    """Preload and PYTHONHOME only: the embedded interpreter sees the base installation's
+    site-packages, not the virtualenv's. Skipped where the base Python has casadi itself."""
+    environment = host_environment()
+    del environment["PYTHONPATH"]
+    base_python = Path(environment["PYTHONHOME"].split(":")[0]) / "bin" / "python3"
+    probe = subprocess.run([str(base_python), "-c", "import casadi"], capture_output=True, env=environment)
     if probe.returncode == 0:
-        pytest.skip("the base interpreter has casadi: nothing to show")
+        pytest.skip(f"{base_python} has casadi: nothing to show")
     done = run_host(host, fmu_dir("HvVehicle"), 0.01, DT, environment=environment)
     assert done.returncode == 1
     assert "ModuleNotFoundError(\"No module named 'casadi'\")" in done.stderr
