@@ -1,4 +1,5 @@
-"""What FMI adds to a component's step: the component stepped directly vs through fmpy's FMU2Slave.
+"""What FMI adds to a component's step: the component stepped directly vs through fmpy's FMU2Slave
+(FMU3Slave for the FMI 3.0 actuator HvActuatorFmi3).
 
 Run: ``python benchmarks/bench_fmi.py [--dist DIR] [--steps N]``. Builds the FMUs if stale. For
 each FMU, the same component with the same inputs is stepped N times
@@ -6,7 +7,8 @@ each FMU, the same component with the same inputs is stepped N times
 - directly: the hvfmu object's step and the reading of its outputs (what a monolithic loop does);
 - through FMI: ``fmi2SetReal`` of the inputs, ``fmi2DoStep``, ``fmi2GetReal`` of all outputs, via
   FMU2Slave's status-checked calls on value-reference and value arrays prepared once (what the
-  co-simulation master does per step).
+  co-simulation master does per step); FMI 3.0: ``fmi3SetFloat64``, ``fmi3DoStep``,
+  ``fmi3GetFloat64`` likewise.
 
 The two are timed alternately and the fastest of the repeats of each is kept (the machine may
 be shared). It prints microseconds per step of each and the overhead (budget: FMI adds at most
@@ -16,6 +18,8 @@ be shared). It prints microseconds per step of each and the overhead (budget: FM
 from __future__ import annotations
 
 import argparse
+import ctypes
+import functools
 import math
 import tempfile
 import time
@@ -25,6 +29,7 @@ from pathlib import Path
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2True, fmi2ValueReference
+from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64
 
 from fmus.build import DIST, build
 from hvfmu.actuators import ActuatorBank, ActuatorParams
@@ -88,8 +93,8 @@ def direct_run(make: Callable[[], Callable[[float, list[float]], object]],
 
 
 class FmiRun:
-    """One FMU2Slave instance stepped through fmpy with value-reference and value arrays prepared
-    once: per step ``fmi2SetReal`` of the inputs, ``fmi2DoStep``, ``fmi2GetReal`` of all outputs."""
+    """One FMU2Slave (FMI 3.0: FMU3Slave) instance stepped through fmpy with value-reference and
+    value arrays prepared once: per step set the inputs, doStep, get all outputs."""
 
     def __init__(self, fmu: Path, start_values: dict[str, object]) -> None:
         self.description = read_model_description(fmu)
@@ -104,32 +109,50 @@ class FmiRun:
     def __call__(self, inputs: Inputs) -> float:
         """Microseconds per step of a fresh instance (instantiation and initialization untimed)."""
         self.count += 1
-        slave = FMU2Slave(guid=self.description.guid, unzipDirectory=self.directory,
-                          modelIdentifier=self.description.coSimulation.modelIdentifier,
-                          instanceName=f"bench{self.count}")  # fmt: skip
+        fmi3 = self.description.fmiVersion == "3.0"
+        slave = (FMU3Slave if fmi3 else FMU2Slave)(
+            guid=self.description.guid, unzipDirectory=self.directory,
+            modelIdentifier=self.description.coSimulation.modelIdentifier,
+            instanceName=f"bench{self.count}")  # fmt: skip
         slave.instantiate(loggingOn=True)
-        slave.setupExperiment(startTime=0.0)
+        if not fmi3:
+            slave.setupExperiment(startTime=0.0)
         slave.enterInitializationMode()
         for name, value in self.start_values.items():
             setter = {"Real": slave.setReal, "String": slave.setString}[self.variables[name].type]
             setter([self.variables[name].valueReference], [value])
         slave.exitInitializationMode()
         n_in, n_out = len(self.inputs), len(self.outputs)
-        vr_in = (fmi2ValueReference * n_in)(*self.inputs)
+        vr_in = (fmi2ValueReference * n_in)(*self.inputs)  # fmi3ValueReference is the same
         vr_out = (fmi2ValueReference * n_out)(*self.outputs)
-        values_in, values_out = (fmi2Real * n_in)(), (fmi2Real * n_out)()
-        component, set_real, do_step, get_real = (
-            slave.component, slave.fmi2SetReal, slave.fmi2DoStep, slave.fmi2GetReal)
+        values_in, values_out = (fmi2Real * n_in)(), (fmi2Real * n_out)()  # = fmi3Float64
+        component = slave.component
+        if fmi3:
+            flags, end = [fmi3Boolean() for _ in range(3)], fmi3Float64()
+            out = [ctypes.byref(f) for f in flags] + [ctypes.byref(end)]
+            set_in = functools.partial(slave.fmi3SetFloat64, component, vr_in, n_in, values_in, n_in)
+            get_out = functools.partial(slave.fmi3GetFloat64, component, vr_out, n_out, values_out,
+                                        n_out)  # fmt: skip
+            do_step = functools.partial(slave.fmi3DoStep, component)
+            step_args = (True, *out)
+        else:
+            set_in = functools.partial(slave.fmi2SetReal, component, vr_in, n_in, values_in)
+            get_out = functools.partial(slave.fmi2GetReal, component, vr_out, n_out, values_out)
+            do_step = functools.partial(slave.fmi2DoStep, component)
+            step_args = (fmi2True,)
         start = time.perf_counter()
         for k, u in enumerate(inputs):
             if n_in:
                 values_in[:] = u
-                set_real(component, vr_in, n_in, values_in)
-            do_step(component, k * DT, DT, fmi2True)
-            get_real(component, vr_out, n_out, values_out)
+                set_in()
+            do_step(k * DT, DT, *step_args)
+            get_out()
         elapsed = (time.perf_counter() - start) / len(inputs) * 1e6
         slave.terminate()
-        slave.freeInstance()  # the library stays loaded (design.md section 7)
+        if fmi3:
+            slave.fmi3FreeInstance(component)  # the library stays loaded (design.md section 7)
+        else:
+            slave.freeInstance()  # the library stays loaded (design.md section 7)
         return elapsed
 
 
@@ -138,7 +161,7 @@ def main() -> None:
     parser.add_argument("--dist", type=Path, default=DIST)
     parser.add_argument("--steps", type=int, default=2000)
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("models", nargs="*", help="model identifiers (default: all four)")
+    parser.add_argument("models", nargs="*", help="model identifiers (default: all five)")
     args = parser.parse_args()
     paths = build(args.dist, names=args.models or None)
     steps, repeats = args.steps, args.repeats
@@ -148,6 +171,7 @@ def main() -> None:
         table = _trajectory(Path(scratch) / "bench_trajectory.csv")
         cases = {
             "HvActuator": (_actuator_inputs(steps), {}, lambda: _actuator_step()),
+            "HvActuatorFmi3": (_actuator_inputs(steps), {}, lambda: _actuator_step()),
             "HvVehicle": (_vehicle_inputs(steps), {}, lambda: _vehicle_step(database)),
             "HvReference": ([[]] * steps, {"trajectory": str(table)},
                             lambda: _reference_step(table)),

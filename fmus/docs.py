@@ -12,7 +12,8 @@ import math
 import sys
 from pathlib import Path
 
-from fmus.build import SOURCES
+from fmus.build import all_sources
+from fmus.component_io_fmi3 import FMI3_TYPES, TIME, TIME_DESCRIPTION
 from fmus.variables import Variable, VariableTable
 
 DOCUMENT = Path(__file__).resolve().parent.parent / "docs" / "fmus.md"
@@ -23,7 +24,9 @@ _NOTES = """\
 # The FMUs
 
 Four FMI 2.0 co-simulation FMUs, built with [pythonfmu](https://github.com/NTNU-IHB/PythonFMU)
-0.7.0 from thin slaves over `hvfmu` (design.md section 4 is the contract):
+0.7.0 from thin slaves over `hvfmu` (design.md section 4 is the contract), and the actuator bank
+once more as an FMI 3.0 co-simulation FMU, built with
+[pythonfmu3](https://github.com/Open-Simulation-Platform/pythonfmu3) 0.3.4:
 
 | model identifier | slave module | wraps |
 |---|---|---|
@@ -31,6 +34,14 @@ Four FMI 2.0 co-simulation FMUs, built with [pythonfmu](https://github.com/NTNU-
 | `HvActuator` | `fmus/hv_actuator_slave.py` | `hvfmu.actuators.ActuatorBank` |
 | `HvReference` | `fmus/hv_reference_slave.py` | `hvfmu.guidance.reference.ReferenceTrajectory` |
 | `HvController` | `fmus/hv_controller_slave.py` | `hvfmu.control.controller.AttitudeController` |
+| `HvActuatorFmi3` (FMI 3.0) | `fmus/hv_actuator_fmi3_slave.py` | `hvfmu.actuators.ActuatorBank` |
+
+`HvActuatorFmi3` has HvActuator's variables (names, value references, causalities, units,
+start values; Real as Float64, Integer as Int32) plus FMI 3.0's independent `time`, and gives
+the same values bit for bit: the scenario `fault-fmi3` flies `fault` with it. Its slave module
+and package copies (`hvactuatorfmi3_hvfmu`, `hvactuatorfmi3_fmus`) and the embedded `pythonfmu3`
+have names of their own, so it runs in one process with the FMI 2.0 FMUs. What differs at its
+FMI boundary (pythonfmu3's behaviour) is in docs/interop.md, "FMI 3.0 actuator".
 
 ## Building
 
@@ -126,22 +137,28 @@ def _range(variable: Variable) -> str:
     return f"[{low}, {high}]"
 
 
-def variable_section(table: VariableTable) -> str:
-    """One FMU's variables as a Markdown table."""
-    lines = [f"### {table.model_identifier}", "", table.description + ".", "",
+def variable_section(table: VariableTable, fmi_version: str = "2.0") -> str:
+    """One FMU's variables as a Markdown table (FMI 3.0: its types, and the independent time)."""
+    title = table.model_identifier + (" (FMI 3.0)" if fmi_version == "3.0" else "")
+    lines = [f"### {title}", "", table.description + ".", "",
              "| name | causality | type | unit | start | range | description |",
              "|---|---|---|---|---|---|---|"]  # fmt: skip
+    types = FMI3_TYPES if fmi_version == "3.0" else {}
     for v in table.variables:
         unit = v.unit or ""
-        lines.append(f"| `{v.name}` | {v.causality} | {v.type} | {unit} | {_value(v)} | "
-                     f"{_range(v)} | {v.description.replace('|', _ESCAPED_BAR)} |")  # fmt: skip
+        lines.append(f"| `{v.name}` | {v.causality} | {types.get(v.type, v.type)} | {unit} | "
+                     f"{_value(v)} | {_range(v)} | "
+                     f"{v.description.replace('|', _ESCAPED_BAR)} |")  # fmt: skip
+    if fmi_version == "3.0":
+        lines.append(f"| `{TIME}` | independent | Float64 | s |  |  | {TIME_DESCRIPTION} |")
     return "\n".join(lines) + "\n"
 
 
 def document() -> str:
     """The text of docs/fmus.md."""
-    tables = [importlib.import_module(f"fmus.{s.table_module}").TABLE for s in SOURCES]
-    return _NOTES + "\n" + "\n".join(variable_section(t) for t in tables)
+    sections = [variable_section(importlib.import_module(f"fmus.{s.table_module}").TABLE,
+                                 s.fmi_version) for s in all_sources()]  # fmt: skip
+    return _NOTES + "\n" + "\n".join(sections)
 
 
 if __name__ == "__main__":
