@@ -1,0 +1,125 @@
+"""One scenario under our master and under two independent engines (libcosim, Ecos).
+
+Runs, each in a fresh process and one after the other (the machine is shared):
+
+- our master, Gauss-Seidel and Jacobi, with the default clock ``t_k = start + k * h``;
+- our master, Jacobi, with each engine's clock (``--clock nanoseconds`` for libcosim,
+  ``--clock accumulate`` for Ecos);
+- ``python -m orchestration.engines.libcosim_run`` and ``... ecos_run``.
+
+and prints a table: engine, scenario, horizon, the largest absolute difference of any
+recorded signal (rows matched by step) from our Jacobi run with the default clock and from
+our Jacobi run with the engine's clock, the run's wall time (our ``Master.run``: loading and
+instantiating the FMUs, initialization, the steps; the engines: loading the archive to the
+last step), the whole process's wall time, and the ratio of the run's wall time to our
+Jacobi run's. Times are the best of ``--repeat`` runs.
+
+``python benchmarks/bench_engines.py [--scenario fault] [--stop-time 30] [--repeat 1]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))
+
+from orchestration.results import Results, read_csv  # noqa: E402
+
+
+@dataclass(frozen=True)
+class Timed:
+    """One configuration's results and its best times [s]."""
+
+    results: Results
+    run_s: float
+    process_s: float
+
+
+def configurations(archive: Path, stop_time: float) -> dict[str, tuple[list[str], str]]:
+    """Label -> (command line without --out, what the row is called in the table)."""
+    master = [sys.executable, str(REPO / "orchestration" / "run.py"), str(archive), "--no-build",
+              "--quiet", "--stop-time", repr(stop_time)]
+    engine = [str(archive), "--no-build", "--stop-time", repr(stop_time)]
+    return {
+        "ours-gs": (master, "ours, Gauss-Seidel"),
+        "ours-jacobi": ([*master, "--jacobi"], "ours, Jacobi"),
+        "ours-jacobi-ns": ([*master, "--jacobi", "--clock", "nanoseconds"],
+                           "ours, Jacobi, libcosim's clock"),
+        "ours-jacobi-acc": ([*master, "--jacobi", "--clock", "accumulate"],
+                            "ours, Jacobi, Ecos's clock"),
+        "libcosim": ([sys.executable, "-m", "orchestration.engines.libcosim_run", *engine],
+                     "libcosim (libcosimpy 0.0.6)"),
+        "ecos": ([sys.executable, "-m", "orchestration.engines.ecos_run", *engine],
+                 "Ecos (ecospy 0.7.2)"),
+    }
+
+
+def timed_run(command: list[str], out: Path, repeat: int) -> Timed:
+    """Run ``command --out out`` ``repeat`` times; the results and the best times."""
+    best_run = best_process = float("inf")
+    for _ in range(repeat):
+        started = time.perf_counter()
+        done = subprocess.run([*command, "--out", str(out)], cwd=REPO, capture_output=True,
+                              text=True, check=False)
+        process_s = time.perf_counter() - started
+        if done.returncode != 0:
+            raise SystemExit(f"{' '.join(command)} exited {done.returncode}: "
+                             f"{done.stderr.strip()[-500:]}")
+        summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+        best_run = min(best_run, summary["wall_time_s"])
+        best_process = min(best_process, process_s)
+    return Timed(read_csv(out / "results.csv"), best_run, best_process)
+
+
+def max_abs_difference(a: Results, b: Results) -> float:
+    """Largest absolute difference over all signals, rows matched by step (same columns)."""
+    if a.names != b.names or a.values.shape != b.values.shape:
+        raise SystemExit(f"runs not comparable: {len(a.names)} x {len(a.time)} vs "
+                         f"{len(b.names)} x {len(b.time)}")
+    return float(np.max(np.abs(a.values - b.values))) if a.values.size else 0.0
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--scenario", default="fault", help="ssp/<name>.ssp (default fault)")
+    parser.add_argument("--stop-time", type=float, default=30.0, metavar="T",
+                        help="horizon in s (default 30)")
+    parser.add_argument("--repeat", type=int, default=1, metavar="R", help="runs per row")
+    args = parser.parse_args()
+    from fmus.build import ensure_built
+
+    archive = Path(ensure_built(REPO / "ssp" / f"{args.scenario}.ssp"))
+    work = Path(tempfile.mkdtemp(prefix="bench_engines_"))
+    configured = configurations(archive, args.stop_time)
+    runs = {label: timed_run(command, work / label, args.repeat)
+            for label, (command, _) in configured.items()}
+    own_clock = {"libcosim": "ours-jacobi-ns", "ecos": "ours-jacobi-acc",
+                 "ours-jacobi-ns": "ours-jacobi-ns", "ours-jacobi-acc": "ours-jacobi-acc",
+                 "ours-jacobi": "ours-jacobi", "ours-gs": None}
+    reference = runs["ours-jacobi"]
+    print("| engine | scenario | horizon [s] | max abs diff vs our Jacobi | max abs diff vs our "
+          "Jacobi, engine's clock | wall time [s] | process [s] | ratio to our Jacobi |")
+    print("|---|---|---|---|---|---|---|---|")
+    for label, run in runs.items():
+        same_clock = "" if own_clock[label] is None else \
+            f"{max_abs_difference(run.results, runs[own_clock[label]].results):.3g}"
+        print(f"| {configured[label][1]} | {args.scenario} | {args.stop_time:g} | "
+              f"{max_abs_difference(run.results, reference.results):.3g} | {same_clock} | "
+              f"{run.run_s:.2f} | {run.process_s:.2f} | {run.run_s / reference.run_s:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
+    sys.stdout.flush()
+    os._exit(0)  # fmus.build is imported (no FMU is loaded here); the runs are subprocesses
