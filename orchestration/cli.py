@@ -18,7 +18,6 @@ Two optional hooks keep the domain layer out of this package:
 from __future__ import annotations
 
 import argparse
-import importlib
 import shutil
 import signal
 import sys
@@ -27,10 +26,10 @@ import threading
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from types import ModuleType
 
 from orchestration.errors import ScenarioError
 from orchestration.master import CLOCKS, Master, RunOutcome
+from orchestration.prepare import PrepareFailure, optional_module, prepare
 from orchestration.progress import ProgressBar
 from orchestration.results import Results, write_csv, write_mat, write_summary
 from orchestration.ssp import load_scenario
@@ -41,7 +40,7 @@ _EXIT_FOR_STATUS = {"completed": EXIT_OK, "failed": EXIT_FAILED,
                     "interrupted": EXIT_INTERRUPTED}
 
 _DESCRIPTION = """\
-Run an SSP co-simulation scenario of FMI 2.0 co-simulation FMUs at a fixed communication step.
+Run an SSP co-simulation scenario of FMI 2.0 / 3.0 co-simulation FMUs at a fixed communication step.
 
 SCENARIO is a .ssp archive, a scenario folder holding SystemStructure.ssd, or a
 SystemStructure.ssd with its files beside it. The SSD and .ssv files are validated against the
@@ -111,34 +110,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _optional_module(name: str) -> ModuleType | None:
-    """Import ``name`` if it exists; errors inside an existing module propagate."""
-    parts = name.split(".")
-    try:
-        return importlib.import_module(name)
-    except ModuleNotFoundError as exc:
-        if exc.name in {".".join(parts[:i]) for i in range(1, len(parts) + 1)}:
-            return None
-        raise
-
-
-class _PrepareFailure(Exception):
-    """The prepare hook failed for a reason other than bad input (exit 1)."""
-
-
-def _prepare(scenario: Path) -> Path:
-    build = _optional_module("fmus.build")
-    if build is None or not hasattr(build, "ensure_built"):
-        return scenario
-    try:
-        return Path(build.ensure_built(scenario))
-    except ScenarioError:
-        raise
-    except Exception as exc:  # a failed build is not bad input, and gets no traceback
-        raise _PrepareFailure(f"prepare hook fmus.build.ensure_built failed: "
-                              f"{type(exc).__name__}: {' '.join(str(exc).split())}") from None
-
-
 def _summary(system: CoupledSystem, scenario: Path, outcome: RunOutcome, wall_time: float,
              sets: Sequence[str], clock: str, files: dict[str, str]) -> dict:
     results = outcome.results
@@ -174,7 +145,7 @@ def _post_process(out_dir: Path, results: Results, summary: dict) -> str | None:
     """Run the flight-results hook; its dict is merged into ``summary``. Returns an error."""
     if not len(results.time):
         return None
-    products = _optional_module("orchestration.flight_results")
+    products = optional_module("orchestration.flight_results")
     if products is None or not hasattr(products, "write_flight_products"):
         return None
     try:
@@ -240,7 +211,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     work_dir = Path(tempfile.mkdtemp(prefix="orchestration-"))
     try:
         try:
-            path = args.scenario if args.no_build else _prepare(args.scenario)
+            path = args.scenario if args.no_build else prepare(args.scenario)
             scenario = load_scenario(path, work_dir)
             overrides = RunOverrides(args.stop_time, args.step_size, args.jacobi,
                                      args.decimation, tuple(args.set))
@@ -248,7 +219,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         except ScenarioError as exc:
             print(f"error: {exc}", file=sys.stderr)
             return EXIT_BAD_INPUT
-        except _PrepareFailure as exc:
+        except PrepareFailure as exc:
             print(f"error: {exc}", file=sys.stderr)
             return EXIT_FAILED
         if stop.is_set():

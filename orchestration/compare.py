@@ -110,17 +110,6 @@ def run_specs(laws: Sequence[str], scales: Sequence[float]) -> list[RunSpec]:
     return specs
 
 
-def _prepare(scenario: Path) -> Path:
-    """Build the FMUs and the archive once, as run.py would (the runs then pass --no-build)."""
-    try:
-        import fmus.build as build
-    except ModuleNotFoundError as exc:
-        if exc.name in ("fmus", "fmus.build"):
-            return scenario
-        raise
-    return Path(build.ensure_built(scenario))
-
-
 def scenario_name(path: Path) -> str:
     """The scenario's name as run.py derives it: archive stem, folder name, or the folder of a
     SystemStructure.ssd."""
@@ -234,6 +223,7 @@ def _overlay(out_dir: Path, specs: list[RunSpec], scenario_name: str) -> list[st
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the comparison; returns the exit status (see ``--help``)."""
     from orchestration.errors import ScenarioError
+    from orchestration.prepare import PrepareFailure, prepare
 
     try:
         args = build_parser().parse_args(argv)
@@ -241,13 +231,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(exc.code or 0)
     try:
         specs = run_specs(args.laws, args.gain_scales)
-        scenario = args.scenario if args.no_build else _prepare(args.scenario)
+        scenario = args.scenario if args.no_build else prepare(args.scenario)
     except (ValueError, ScenarioError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except Exception as exc:  # a failed build is not bad input, and gets no traceback
-        print(f"error: prepare hook fmus.build.ensure_built failed: {type(exc).__name__}: "
-              f"{' '.join(str(exc).split())}", file=sys.stderr)
+    except PrepareFailure as exc:
+        print(f"error: {exc}", file=sys.stderr)
         return EXIT_FAILED
     name = scenario_name(scenario)
     out_dir = args.out or Path("results") / f"{name}-compare"

@@ -31,10 +31,10 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
-from orchestration.cli import _prepare, _PrepareFailure
 from orchestration.errors import ScenarioError
 from orchestration.exchange import OutputSlot, ValueStores
 from orchestration.master import step_count
+from orchestration.prepare import PrepareFailure, prepare
 from orchestration.results import Results, write_csv, write_summary
 from orchestration.ssp import load_scenario
 from orchestration.system import RunOverrides, StartValue, bind_system
@@ -156,12 +156,12 @@ def main(engine: str, run: EngineFunction, argv: Sequence[str] | None = None) ->
     work_dir = Path(tempfile.mkdtemp(prefix=f"engine-{engine}-"))
     try:
         try:
-            path = args.scenario if args.no_build else _prepare(args.scenario)
+            path = args.scenario if args.no_build else prepare(args.scenario)
             plan = plan_run(path, args.stop_time, work_dir)
         except ScenarioError as exc:
             print(f"error: {exc}", file=sys.stderr)
             return EXIT_BAD_INPUT
-        except _PrepareFailure as exc:
+        except PrepareFailure as exc:
             print(f"error: {exc}", file=sys.stderr)
             return EXIT_FAILED
         try:

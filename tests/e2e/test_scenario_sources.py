@@ -1,5 +1,5 @@
 """The scenario sources in ssp/: the paper's cases, the FMU contract's wiring, the master settings,
-and the parameter files' layout (one shared file, per-component overrides, one set name)."""
+and the parameter files' layout (one file per component, no system-level binding, one set name)."""
 
 from __future__ import annotations
 
@@ -155,13 +155,16 @@ def test_scenario_sets_the_papers_case(name, archives, tmp_path):
         "ssd:DefaultExperiment/ssd:Annotations/ssc:Annotation/*", SSD_NS).get("stepSize"))
 
 
-def test_shared_parameters_live_in_one_file_bound_at_system_level():
-    shared = (SSP_DIR / "paper.ssv").resolve()
+def test_each_component_has_one_binding_and_the_system_none():
+    """libcosim and Ecos ignore system-level bindings, and Ecos keeps only the last bound set of a
+    name per component: one component-level file per component is what every engine applies."""
     for name in SCENARIOS:
-        assert (SSP_DIR / name / "paper.ssv").resolve() == shared
-        bindings = ssd_tree(name).findall(
-            "ssd:System/ssd:ParameterBindings/ssd:ParameterBinding", SSD_NS)
-        assert [b.get("source") for b in bindings] == ["paper.ssv"]
+        tree = ssd_tree(name)
+        assert tree.findall("ssd:System/ssd:ParameterBindings", SSD_NS) == []
+        for component in tree.findall("ssd:System/ssd:Elements/ssd:Component", SSD_NS):
+            bindings = component.findall("ssd:ParameterBindings/ssd:ParameterBinding", SSD_NS)
+            expected = [] if component.get("name") == "reference" else [f"{component.get('name')}.ssv"]
+            assert [b.get("source") for b in bindings] == expected, (name, component.get("name"))
 
 
 def _parameter_sets(name: str) -> dict[str, etree._Element]:
@@ -171,28 +174,29 @@ def _parameter_sets(name: str) -> dict[str, etree._Element]:
     return {s: etree.parse(str(SSP_DIR / name / s)).getroot() for s in sources}
 
 
-def test_parameter_sets_share_one_name_and_never_override_each_other():
-    """Ecos applies .ssv values by set name only, so every set has the same name; and since the
-    shared (system-level) and per-component sets name disjoint parameters, no engine's
-    precedence rule can change the outcome."""
+def test_parameter_sets_share_one_name_and_set_each_parameter_once():
+    """Ecos applies .ssv values by set name only, so every set has the same name."""
     names = set()
     for scenario in SCENARIOS:
-        sets = _parameter_sets(scenario)
-        names |= {root.get("name") for root in sets.values()}
-        shared = {p.get("name") for p in sets.pop("paper.ssv").iter(
-            f"{{{SSD_NS['ssv']}}}Parameter")}
-        for source, root in sets.items():
+        for source, root in _parameter_sets(scenario).items():
+            names.add(root.get("name"))
+            parameters = [p.get("name") for p in root.iter(f"{{{SSD_NS['ssv']}}}Parameter")]
+            assert len(parameters) == len(set(parameters)), (scenario, source)
+    assert names == {"scenario"}
+
+
+def test_every_value_outside_the_case_is_the_papers_and_the_fmus_start_value():
+    """What a scenario sets beyond its defining case (CASES) is the paper's vehicle, actuators,
+    sampling and nominal model: the same in every scenario and equal to the FMUs' start values
+    (which come from hvfmu.paper and the hvfmu dataclasses), so no scenario drifts."""
+    for scenario in SCENARIOS:
+        for source, root in _parameter_sets(scenario).items():
             component = Path(source).stem
             for parameter in root.iter(f"{{{SSD_NS['ssv']}}}Parameter"):
-                assert f"{component}.{parameter.get('name')}" not in shared
-    assert len(names) == 1
-
-
-def test_shared_values_are_the_fmus_start_values():
-    """An engine that ignores system-level bindings (Ecos) then flies the same parameters."""
-    root = etree.parse(str(SSP_DIR / "paper.ssv")).getroot()
-    for parameter in root.iter(f"{{{SSD_NS['ssv']}}}Parameter"):
-        component, variable = parameter.get("name").split(".", 1)
-        start = next(v for v in TABLES[component].variables if v.name == variable).start
-        value = float(parameter[0].get("value"))
-        assert math.isclose(value, start, rel_tol=1e-15, abs_tol=0.0), parameter.get("name")
+                key = f"{component}.{parameter.get('name')}"
+                if key in CASES[scenario] or parameter.get("name") in ("seed", "lpf_cutoff"):
+                    continue
+                start = next(v for v in TABLES[component].variables
+                             if v.name == parameter.get("name")).start
+                value = float(parameter[0].get("value"))
+                assert math.isclose(value, start, rel_tol=1e-15, abs_tol=0.0), (scenario, key)

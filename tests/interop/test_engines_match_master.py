@@ -46,7 +46,6 @@ def test_engine_matches_master(fault_archive, tmp_path, engine: str) -> None:
                                0.5 * theirs.column("actuator.delta_1")[after], rtol=1e-12)
     assert np.array_equal(theirs.column("actuator.delta_eff_1")[ours.time <= FAULT_TIME - 0.005],
                           theirs.column("actuator.delta_1")[ours.time <= FAULT_TIME - 0.005])
-    # every start value our master applied is what the engine holds (component bindings;
-    # the system-level paper.ssv equals the FMUs' start values, see test_engine_probe.py)
+    # every start value our master applied (all bound at component level) is what the engine holds
     assert runs["engine"].summary["parameters_read_back"] == \
         runs["master"].summary["settings"]["parameters"]
