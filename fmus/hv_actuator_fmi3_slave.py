@@ -12,11 +12,11 @@ from __future__ import annotations
 from pythonfmu3 import Fmi3Slave
 
 from fmus.actuator_fmi3_variables import TABLE
+from fmus.actuator_steps import ActuatorSteps
 from fmus.component_io_fmi3 import ComponentIOFmi3
-from hvfmu.actuators import ActuatorBank, ActuatorParams
 
 
-class HvActuatorFmi3(Fmi3Slave):
+class HvActuatorFmi3(ActuatorSteps, Fmi3Slave):
     """The fin actuator bank stepped by the master: commands in, measured and effective out.
 
     ``self.io`` holds the FMI values and serves the get/set calls
@@ -27,21 +27,3 @@ class HvActuatorFmi3(Fmi3Slave):
         super().__init__(**kwargs)
         self.description = TABLE.description
         self.io = ComponentIOFmi3(self, TABLE)
-        self.bank: ActuatorBank | None = None
-
-    def exit_initialization_mode(self) -> None:
-        self.io.initialize(self._create)
-
-    def do_step(self, current_time: float, step_size: float) -> bool:
-        return self.io.step(self._advance, current_time, step_size)
-
-    def _create(self, parameters: dict) -> list[float]:
-        self.bank = ActuatorBank(ActuatorParams(**parameters))
-        return self._outputs()
-
-    def _advance(self, time: float, dt: float, commands: list[float]) -> list[float]:
-        self.bank.step(time, dt, commands)
-        return self._outputs()
-
-    def _outputs(self) -> list[float]:
-        return self.bank.measured.tolist() + self.bank.effective.tolist()

@@ -122,30 +122,20 @@ class SlaveAdapter(Protocol):
     def close(self) -> None: ...
 
 
-class Fmi2Adapter:
-    """FMI 2.0 co-simulation instance over fmpy's ``FMU2Slave``.
+class _Instance:
+    """What both adapters share: the instance's name and log, failure bookkeeping and the
+    terminate-and-free sequence (the library stays loaded)."""
 
-    Every call raises fmpy's ``FMICallException`` on status discard, error or fatal; the FMU's
-    log messages (the pythonfmu exception text among them) are kept for the error message.
-    """
+    _fmu: FMU2Slave | FMU3Slave
 
-    def __init__(self, package: FmuPackage, instance_name: str) -> None:
-        description = package.model_description
+    def __init__(self, instance_name: str) -> None:
         self.name = instance_name
-        self._fmu = FMU2Slave(guid=description.guid, unzipDirectory=str(package.directory),
-                              modelIdentifier=description.coSimulation.modelIdentifier,
-                              instanceName=instance_name)
         self._messages: collections.deque[str] = collections.deque(maxlen=20)
-        self._callbacks = fmi2CallbackFunctions()
-        self._callbacks.logger = fmi2CallbackLoggerTYPE(self._log)
-        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(ctypes.byref(self._callbacks))
         self._instantiated = False
         self._initialized = False
         self._worst_status = 0
 
-    def _log(self, _environment, _instance, status, category, message) -> None:
+    def _keep(self, status: int, message: bytes | None) -> None:
         label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
         text = (message or b"").decode("utf-8", "replace")
         self._messages.append(f"[{label}] {' '.join(text.split())}")
@@ -160,6 +150,51 @@ class Fmi2Adapter:
         except FMICallException as exc:
             self.record_failure(exc.status)
             raise
+
+    def record_failure(self, status: int) -> None:
+        """Remember a failed call's status: after error no terminate, after fatal no call."""
+        self._worst_status = max(self._worst_status, status)
+
+    def _free(self) -> None:
+        raise NotImplementedError  # each FMI version's fmiXFreeInstance
+
+    def close(self) -> None:
+        """Terminate and free the instance as the standard allows; keep the library loaded."""
+        if not self._instantiated or self._worst_status >= 4:
+            return
+        self._instantiated = False
+        try:
+            if self._initialized and self._worst_status < 3:
+                self._fmu.terminate()
+        except FMICallException:
+            pass
+        try:
+            self._free()
+        except FMICallException:
+            pass
+
+
+class Fmi2Adapter(_Instance):
+    """FMI 2.0 co-simulation instance over fmpy's ``FMU2Slave``.
+
+    Every call raises fmpy's ``FMICallException`` on status discard, error or fatal; the FMU's
+    log messages (the pythonfmu exception text among them) are kept for the error message.
+    """
+
+    def __init__(self, package: FmuPackage, instance_name: str) -> None:
+        super().__init__(instance_name)
+        description = package.model_description
+        self._fmu = FMU2Slave(guid=description.guid, unzipDirectory=str(package.directory),
+                              modelIdentifier=description.coSimulation.modelIdentifier,
+                              instanceName=instance_name)
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = fmi2CallbackLoggerTYPE(self._log)
+        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(ctypes.byref(self._callbacks))
+
+    def _log(self, _environment, _instance, status, _category, message) -> None:
+        self._keep(status, message)
 
     def instantiate(self) -> None:
         self._guard(lambda: self._fmu.instantiate(callbacks=self._callbacks, loggingOn=True))
@@ -211,31 +246,15 @@ class Fmi2Adapter:
         return functools.partial(self._fmu.fmi2DoStep, self._fmu.component,
                                  noSetFMUStatePriorToCurrentPoint=1)
 
-    def record_failure(self, status: int) -> None:
-        """Remember a failed call's status: after error no terminate, after fatal no call."""
-        self._worst_status = max(self._worst_status, status)
-
-    def close(self) -> None:
-        """Terminate and free the instance as FMI 2.0 allows; keep the library loaded."""
-        if not self._instantiated or self._worst_status >= 4:
-            return
-        self._instantiated = False
-        try:
-            if self._initialized and self._worst_status < 3:
-                self._fmu.terminate()
-        except FMICallException:
-            pass
-        try:
-            self._fmu.fmi2FreeInstance(self._fmu.component)
-        except FMICallException:
-            pass
+    def _free(self) -> None:
+        self._fmu.fmi2FreeInstance(self._fmu.component)
 
 
 class Fmi3TerminateRequest(RuntimeError):
     """An FMI 3.0 FMU set ``terminateSimulation`` in ``fmi3DoStep``."""
 
 
-class Fmi3Adapter:
+class Fmi3Adapter(_Instance):
     """FMI 3.0 co-simulation instance over fmpy's ``FMU3Slave``, the interface of
     :class:`Fmi2Adapter`.
 
@@ -247,33 +266,16 @@ class Fmi3Adapter:
     """
 
     def __init__(self, package: FmuPackage, instance_name: str) -> None:
+        super().__init__(instance_name)
         description = package.model_description
-        self.name = instance_name
         self._fmu = FMU3Slave(guid=description.guid, unzipDirectory=str(package.directory),
                               modelIdentifier=description.coSimulation.modelIdentifier,
                               instanceName=instance_name)
         self._types = {v.valueReference: v.type for v in description.modelVariables}
-        self._messages: collections.deque[str] = collections.deque(maxlen=20)
         self._start_time, self._stop_time = 0.0, None
-        self._instantiated = False
-        self._initialized = False
-        self._worst_status = 0
 
     def _log(self, _environment, status, _category, message) -> None:
-        label = STATUS_LABELS[status] if 0 <= status < len(STATUS_LABELS) else str(status)
-        text = (message or b"").decode("utf-8", "replace")
-        self._messages.append(f"[{label}] {' '.join(text.split())}")
-
-    def last_messages(self) -> str:
-        """The FMU's most recent log messages, oldest first, as one line."""
-        return " | ".join(list(self._messages)[-3:])
-
-    def _guard(self, call: Callable[[], object]) -> object:
-        try:
-            return call()
-        except FMICallException as exc:
-            self.record_failure(exc.status)
-            raise
+        self._keep(status, message)
 
     def instantiate(self) -> None:
         self._fmu.instantiate(loggingOn=True, logMessage=self._log)  # fmpy keeps the callback
@@ -369,20 +371,7 @@ class Fmi3Adapter:
 
         return step
 
-    def record_failure(self, status: int) -> None:
-        """Remember a failed call's status: after error no terminate, after fatal no call."""
-        self._worst_status = max(self._worst_status, status)
-
-    def close(self) -> None:
-        """Terminate and free the instance as FMI 3.0 allows; keep the library loaded."""
-        if not self._instantiated or self._worst_status >= 4:
-            return
-        self._instantiated = False
-        try:
-            if self._initialized and self._worst_status < 3:
-                self._fmu.terminate()
-        except FMICallException:
-            pass
+    def _free(self) -> None:
         self._fmu.fmi3FreeInstance(self._fmu.component)
 
 
