@@ -29,7 +29,7 @@ from lxml import etree
 from pythonfmu.builder import get_model_description
 
 from fmus.units import UNITS
-from fmus.variables import VariableTable
+from fmus.variables import Variable, VariableTable
 
 COMMUNICATION_STEP = 0.005
 """The paper's sampling period [s], the DefaultExperiment step size."""
@@ -73,16 +73,22 @@ def _complete_variables(root: etree._Element, table: VariableTable) -> None:
         ):
             raise ModelDescriptionError(f"{table.model_identifier}: {variable.name} differs")
         scalar.set("description", variable.description)
-        if variable.type == "Real" and variable.start is not None:
-            typed.set("start", repr(variable.start))
-        for attribute, value in (
-            ("unit", variable.unit),
-            ("displayUnit", variable.display_unit),
-            ("min", variable.minimum),
-            ("max", variable.maximum),
-        ):
-            if value is not None:
-                typed.set(attribute, value if isinstance(value, str) else xml_number(value))
+        set_typed_attributes(typed, variable)
+
+
+def set_typed_attributes(typed: etree._Element, variable: Variable) -> None:
+    """A Real's exact start (``repr``, round-trips), then unit, displayUnit, min and max, on the
+    element that carries them (FMI 2.0: the type child; FMI 3.0: the variable itself)."""
+    if variable.type == "Real" and variable.start is not None:
+        typed.set("start", repr(variable.start))
+    for attribute, value in (
+        ("unit", variable.unit),
+        ("displayUnit", variable.display_unit),
+        ("min", variable.minimum),
+        ("max", variable.maximum),
+    ):
+        if value is not None:
+            typed.set(attribute, value if isinstance(value, str) else xml_number(value))
 
 
 def _model_structure(table: VariableTable) -> etree._Element:

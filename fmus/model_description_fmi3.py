@@ -37,8 +37,8 @@ from fmus.component_io_fmi3 import FMI3_TYPES, TIME
 from fmus.model_description import (
     COMMUNICATION_STEP,
     ModelDescriptionError,
+    set_typed_attributes,
     unit_definitions,
-    xml_number,
 )
 from fmus.variables import VariableTable
 
@@ -59,16 +59,7 @@ def _complete_variables(root: etree._Element, table: VariableTable) -> None:
         ):
             raise ModelDescriptionError(f"{table.model_identifier}: {variable.name} differs")
         element.set("description", variable.description)
-        if variable.type == "Real" and variable.start is not None:
-            element.set("start", repr(variable.start))
-        for attribute, value in (
-            ("unit", variable.unit),
-            ("displayUnit", variable.display_unit),
-            ("min", variable.minimum),
-            ("max", variable.maximum),
-        ):
-            if value is not None:
-                element.set(attribute, value if isinstance(value, str) else xml_number(value))
+        set_typed_attributes(element, variable)
 
 
 def _model_structure(table: VariableTable) -> etree._Element:
