@@ -21,22 +21,21 @@ Values are read after ``init`` (t_0) and after every step, by name (``component:
 from __future__ import annotations
 
 import ctypes
-import os
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from orchestration.engines.engine_cli import EngineError, EngineRun, RunPlan, entry, stopwatch
+from orchestration.engines.engine_cli import (
+    EngineError,
+    EngineRun,
+    RunPlan,
+    entry,
+    pin_to_one_core,
+    stopwatch,
+)
 
 TBB_LIBRARY = "libtbb.so.12"
-
-
-def pin_to_one_core() -> int:
-    """Restrict this process to the lowest-numbered core it may run on; returns the core."""
-    core = min(os.sched_getaffinity(0))
-    os.sched_setaffinity(0, {core})
-    return core
 
 
 def load_tbb() -> Path:

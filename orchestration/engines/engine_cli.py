@@ -191,6 +191,17 @@ def entry(engine: str, run: EngineFunction) -> None:
         os._exit(status)
 
 
+def pin_to_one_core() -> int:
+    """Restrict this process to the lowest-numbered core it may run on; returns the core.
+
+    Both engines step the FMUs from worker threads; FMUs that embed Python then hand the GIL
+    back and forth between cores (measured: libcosim's 30 s of ``fault`` took 6.4 s on two
+    cores, 2.7 s on one)."""
+    core = min(os.sched_getaffinity(0))
+    os.sched_setaffinity(0, {core})
+    return core
+
+
 def stopwatch() -> Callable[[], float]:
     """A function returning the seconds elapsed since this call (wall clock)."""
     started = time.perf_counter()

@@ -8,6 +8,9 @@ algorithm: all FMUs step from the same values, then the connections transfer (Ja
 time is an integer count of nanoseconds: the step is ``round(h * 1e9)`` ns and an FMU sees
 ``currentCommunicationPoint = T_k / 1e9`` (the master's ``--clock nanoseconds``).
 
+The process pins itself to one core first (:func:`pin_to_one_core`): libcosim steps the FMUs
+from worker threads, which contend for the Python FMUs' GIL.
+
 Recording: a buffered time-series observer on every output (Real and Integer; libcosim's C
 API has no Boolean time series, so an archive with Boolean outputs is refused), read once
 after the run with ``cosim_observer_slave_get_real_samples``. Its sample at step 0 is the
@@ -22,7 +25,14 @@ from ctypes import POINTER, c_double, c_int, c_int64, c_size_t, c_uint32
 
 import numpy as np
 
-from orchestration.engines.engine_cli import EngineError, EngineRun, RunPlan, entry, stopwatch
+from orchestration.engines.engine_cli import (
+    EngineError,
+    EngineRun,
+    RunPlan,
+    entry,
+    pin_to_one_core,
+    stopwatch,
+)
 
 _NANOSECONDS_PER_SECOND = 1_000_000_000
 
@@ -61,6 +71,7 @@ def run(plan: RunPlan) -> EngineRun:
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
 
+    core = pin_to_one_core()
     log_output_level(CosimLogLevel.WARNING)
     step_ns = round(plan.step_size * _NANOSECONDS_PER_SECOND)
     if step_ns <= 0:
@@ -118,7 +129,7 @@ def run(plan: RunPlan) -> EngineRun:
     return EngineRun(time, values, wall_time, _read_back(plan, slaves, last_values),
                      {"engine": "libcosim", "version": f"libcosimpy {__about__.__version__}",
                       "clock": "nanoseconds", "step_ns": step_ns,
-                      "algorithm": "fixed-step (Jacobi)"})
+                      "algorithm": "fixed-step (Jacobi)", "core": core})
 
 
 if __name__ == "__main__":

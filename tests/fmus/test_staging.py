@@ -56,7 +56,8 @@ def test_actuator_carries_only_the_modules_it_reaches():
     library = sorted(p for p in resources(actuator) if p.startswith("hvactuator_"))
     assert library == [
         "hvactuator_fmus/__init__.py", "hvactuator_fmus/actuator_steps.py",
-        "hvactuator_fmus/actuator_variables.py", "hvactuator_fmus/component_io.py", "hvactuator_fmus/slave_io.py",
+        "hvactuator_fmus/actuator_variables.py", "hvactuator_fmus/component_io.py",
+        "hvactuator_fmus/slave_io.py",
         "hvactuator_fmus/units.py", "hvactuator_fmus/variables.py", "hvactuator_hvfmu/__init__.py",
         "hvactuator_hvfmu/actuators.py",
     ]  # fmt: skip
