@@ -6,7 +6,7 @@ grid, every signal within 1e-9 absolute, and the engine's parameter values equal
 communication points, so agreement should be exact; 1e-9 leaves room only for round-off in
 the last bits (the co-simulation matches the plain-Python harness to 3e-15, docs/scenarios.md)
 and is far below any physical effect (the fault changes the fins by ~1e-3 rad within a step).
-Measured: bit-identical (difference 0) for both engines.
+Measured: bit-identical (difference 0) for both engines, over 12 s and over the whole reentry.
 """
 
 from __future__ import annotations
@@ -49,3 +49,21 @@ def test_engine_matches_master(fault_archive, tmp_path, engine: str) -> None:
     # every start value our master applied (all bound at component level) is what the engine holds
     assert runs["engine"].summary["parameters_read_back"] == \
         runs["master"].summary["settings"]["parameters"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("engine", ENGINES)
+def test_engine_flies_the_whole_reentry_as_our_master(fault_archive, tmp_path, engine: str) -> None:
+    """The scenario's own stop time (333.42 s, 66 685 steps): no drift of the engine's clock
+    or of any signal over the full flight."""
+    outs = {"engine": tmp_path / engine, "master": tmp_path / "master"}
+    runs = run_all({"engine": engine_command(engine, fault_archive, outs["engine"], None),
+                    "master": master_command(fault_archive, outs["master"], None,
+                                             ENGINE_CLOCK[engine])}, outs, timeout=900)
+    ours, theirs = runs["master"].results, runs["engine"].results
+    assert runs["master"].summary["status"] == "completed"
+    assert theirs.names == ours.names
+    assert theirs.time.tolist() == ours.time.tolist()
+    assert ours.time[-1] == pytest.approx(333.42, abs=0.005)
+    difference, where = max_abs_difference(theirs, ours)
+    assert difference <= TOLERANCE, f"{engine}: {difference!r} at {where}"
