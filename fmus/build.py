@@ -128,9 +128,12 @@ def _inputs(source: FmuSource) -> tuple[dict[str, bytes], str]:
 
 
 def _guid_of(fmu: Path) -> str | None:
+    """The content hash the FMU was built with: FMI 2.0's ``guid``, FMI 3.0's
+    ``instantiationToken`` (None when unreadable)."""
     try:
         with zipfile.ZipFile(fmu) as archive:
-            return etree.fromstring(archive.read("modelDescription.xml")).get("guid")
+            root = etree.fromstring(archive.read("modelDescription.xml"))
+            return root.get("guid") or root.get("instantiationToken")
     except (OSError, KeyError, zipfile.BadZipFile, etree.XMLSyntaxError):
         return None
 

@@ -97,13 +97,14 @@ def test_build_is_byte_identical_from_the_same_sources(tmp_path):
         assert first[model].read_bytes() == second[model].read_bytes(), model
 
 
-def test_up_to_date_build_does_nothing_and_says_nothing(fmu_path, fmu_dist):
-    fmu_path("HvActuator")
-    before = (fmu_dist / "HvActuator.fmu").stat().st_mtime_ns
+@pytest.mark.parametrize("model", ["HvActuator", "HvActuatorFmi3"])  # FMI 2.0 guid, 3.0 token
+def test_up_to_date_build_does_nothing_and_says_nothing(fmu_path, fmu_dist, model):
+    fmu_path(model)
+    before = (fmu_dist / f"{model}.fmu").stat().st_mtime_ns
     messages = []
-    build(fmu_dist, names=["HvActuator"], log=messages.append)
+    build(fmu_dist, names=[model], log=messages.append)
     assert messages == []
-    assert (fmu_dist / "HvActuator.fmu").stat().st_mtime_ns == before
+    assert (fmu_dist / f"{model}.fmu").stat().st_mtime_ns == before
 
 
 def test_changed_input_rebuilds_with_one_line(tmp_path, monkeypatch):
