@@ -11,12 +11,15 @@ Measured: bit-identical (difference 0) for both engines, over 12 s and over the 
 
 from __future__ import annotations
 
+import subprocess
+
 import numpy as np
 import pytest
 
 from tests.interop.interop_support import (
     ENGINE_CLOCK,
     ENGINES,
+    REPO,
     engine_command,
     master_command,
     max_abs_difference,
@@ -67,3 +70,28 @@ def test_engine_flies_the_whole_reentry_as_our_master(fault_archive, tmp_path, e
     assert ours.time[-1] == pytest.approx(333.42, abs=0.005)
     difference, where = max_abs_difference(theirs, ours)
     assert difference <= TOLERANCE, f"{engine}: {difference!r} at {where}"
+
+
+def test_ecos_flies_the_mixed_fmi2_fmi3_scenario_as_our_master(fault_fmi3_archive, tmp_path):
+    """fault-fmi3 (HvActuatorFmi3 among FMI 2.0 FMUs) under Ecos, whose FMI layer loads both
+    versions: every signal as our master's within 1e-9 (measured: 0)."""
+    outs = {"engine": tmp_path / "ecos", "master": tmp_path / "master"}
+    runs = run_all({"engine": engine_command("ecos", fault_fmi3_archive, outs["engine"], HORIZON),
+                    "master": master_command(fault_fmi3_archive, outs["master"], HORIZON,
+                                             ENGINE_CLOCK["ecos"])}, outs)
+    ours, theirs = runs["master"].results, runs["engine"].results
+    assert theirs.names == ours.names
+    assert theirs.time.tolist() == ours.time.tolist()
+    difference, where = max_abs_difference(theirs, ours)
+    assert difference <= TOLERANCE, f"ecos: {difference!r} at {where}"
+
+
+def test_libcosim_refuses_the_fmi3_actuator_in_one_line(fault_fmi3_archive, tmp_path):
+    """Known limitation (docs/interop.md): libcosim 0.0.6 loads FMI 1.0 and 2.0 only. Fails
+    when it learns FMI 3.0; then fault-fmi3 belongs in the comparisons above."""
+    done = subprocess.run(engine_command("libcosim", fault_fmi3_archive, tmp_path / "out", 0.1),
+                          cwd=REPO, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 1
+    assert done.stderr.strip().splitlines()[-1].startswith("error: libcosim: cannot load ")
+    assert "Unsupported FMI version for FMU" in done.stderr
+    assert "HvActuatorFmi3.fmu" in done.stderr
