@@ -117,6 +117,9 @@ def readme_text(experiment: Experiment, description: str) -> str:
     packages = ", ".join(f"{p} {pins[p]}" for p in RUNTIME_PACKAGES[model])
     inputs = (f"`{model}_in.csv`: the {len(experiment.inputs)} inputs at every communication "
               "point" if experiment.inputs else "no `_in.csv`: the FMU has no inputs")  # fmt: skip
+    count = len(experiment.outputs)
+    outputs = (f"{count} outputs (more than the 10 the rules recommend, so that the check covers "
+               "every output)" if count > 10 else f"{count} outputs")
     return f"""\
 # {model}: FMI {FMI_VERSION} co-simulation cross-check
 
@@ -140,8 +143,7 @@ t_k+1 sees exactly the row of t_k, held over the step (the FMU does not interpol
 interpolation between rows does not alter the values at the communication points: a master
 stepping at StepSize gives the FMU exactly these values.
 
-Outputs: `{model}_ref.csv` holds all {len(experiment.outputs)} outputs (more than the 10 the
-rules recommend, so that the check covers every output). The row of t_0 is read after
+Outputs: `{model}_ref.csv` holds all {outputs}. The row of t_0 is read after
 fmi2ExitInitializationMode, the row of t_k+1 after the doStep from t_k by t_k+1 - t_k.
 
 The expected outputs are computed by the plain-Python hvfmu components, not by the FMU, driven
