@@ -29,6 +29,8 @@ from functools import cached_property
 
 import numpy as np
 
+from hvfmu import paper
+
 FIN_SPAN_DIRECTIONS = ((0.0, -1.0, 0.0), (0.0, 0.0, -1.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 """Unit vector from the body axis along each fin's span (body axes), paper's fin order."""
 
@@ -125,7 +127,7 @@ class VehicleGeometry:
     """L_ref of all three moment coefficients [m] (the paper's 0.98 m)."""
     fins: tuple[FinGeometry, ...]
     """The four fins in the paper's order (two elevons, two rudders), or () for the body alone."""
-    mass_model: MassModel = field(default_factory=lambda: MassModel(1200.0, 0.0, 1.0))
+    mass_model: MassModel = field(default_factory=lambda: MassModel(paper.MASS, 0.0, 1.0))
 
     @property
     def reference_area(self) -> float:
@@ -219,10 +221,10 @@ DEFAULT_VEHICLE = VehicleGeometry(
     body_radius=0.377,
     nose_radius=0.05,
     cone_half_angle=math.radians(8.0),
-    reference_length=0.98,
+    reference_length=paper.L_REF,
     fins=(ELEVON, RUDDER, ELEVON, RUDDER),
     mass_model=MassModel(
-        total_mass=1200.0, skin_areal_density=24.2, equipment_radius_fraction=0.83
+        total_mass=paper.MASS, skin_areal_density=24.2, equipment_radius_fraction=0.83
     ),
 )
 """The project's vehicle: 7.5 m long, 0.754 m diameter."""
