@@ -57,8 +57,11 @@ class Instance:
         return [text for status, text in self.messages if status >= 3]
 
     def close(self) -> None:
+        """Terminate and free the instance as orchestration.fmi does: the library stays loaded
+        (unloading pythonfmu's library makes a later interpreter teardown abort now and then,
+        "corrupted double-linked list": docs/orchestration.md)."""
         self.fmu.terminate()
-        self.fmu.freeInstance()
+        self.fmu.fmi2FreeInstance(self.fmu.component)
 
 
 @pytest.mark.parametrize(
@@ -153,7 +156,8 @@ def test_wrong_type_or_unknown_value_reference_is_an_error_not_a_crash(fmu_dir):
 
 @pytest.mark.slow
 def test_process_survives_failed_instances_and_exits_cleanly(fmu_dir):
-    """Failing instances freed, many times over: the process must end with status 0."""
+    """Failing instances freed as the master frees them, many times over: the process, with
+    its normal interpreter teardown, must end with status 0."""
     script = textwrap.dedent(f"""
         import sys
         sys.path[:0] = {sys.path!r}
