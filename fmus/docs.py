@@ -107,20 +107,25 @@ pythonfmu FMUs run their Python inside the host process, in the host's Python:
 
 ## Behaviour at the FMI boundary
 
-- All parameters are `fixed`: set them before `fmi2ExitInitializationMode`, where the hvfmu
-  component is built from them. Setting one later is refused with a logged error.
-- Outputs are valid right after initialization. Every output declares `dependencies=""`: all of
-  them are computed in `fmi2DoStep`, none feeds an input through in the same step.
-  `InitialUnknowns` lists every output, depending on the parameters only.
+- All parameters are `fixed`: set them before `fmi2ExitInitializationMode`. The hvfmu
+  component is built in `fmi2EnterInitializationMode` from the values set before it, and
+  rebuilt if a parameter is set to another value in Initialization Mode (at the next get or at
+  `fmi2ExitInitializationMode`). Setting one after initialization is refused with a logged error.
+- Outputs are valid from `fmi2EnterInitializationMode` on: a master may read them in
+  Initialization Mode (OMSimulator does). `InitialUnknowns` lists every output, depending on
+  the parameters only: an input set in Initialization Mode changes no output. Every output
+  declares `dependencies=""`: all of them are computed in `fmi2DoStep`, none feeds an input
+  through in the same step.
 - Failures never crash the host. A Python exception leaving a pythonfmu slave becomes
   fmi2Fatal and a heap corruption at `fmi2FreeInstance` (measured: a segmentation fault within
   five instances), so the slaves catch everything: the real message goes to the FMU logger with
   status error, `fmi2DoStep` returns `fmi2Discard` and the instance refuses every later step
   (outputs NaN). A parameter the component cannot work with (a zero mass, an unknown law, INDI
-  with k1 != 0) is rejected in `fmi2ExitInitializationMode` with a logged error `rejected
-  parameter NAME = VALUE: REASON`; pythonfmu returns `fmi2OK` from that call whatever the slave
-  does, so the status shows at the first `fmi2DoStep`, and a master should treat an error
-  logged before the first step as the rejection (this project's does: exit 2). The `range`
+  with k1 != 0) is rejected when the component is built (normally in
+  `fmi2EnterInitializationMode`) with a logged error `rejected parameter NAME = VALUE: REASON`;
+  pythonfmu returns `fmi2OK` from the initialization calls whatever the slave does, so the
+  status shows at the first `fmi2DoStep`, and a master should treat an error logged before the
+  first step as the rejection (this project's does: exit 2). The `range`
   column is the declared `min`/`max`; where the component excludes a bound (a mass must be
   positive, not zero), it is declared as the bound and rejected at initialization.
 - Several instances of an FMU may live in one process (independent state); one Python

@@ -4,7 +4,8 @@ A model's slave class mixes :class:`DelegatingSlave` in before its library's bas
 (``Fmi2Slave`` or ``Fmi3Slave``), sets ``self.io`` in ``__init__`` and implements two methods:
 
 - ``_create(parameters) -> outputs``: build the hvfmu component from the parameter values (by
-  variable name) and return the initial outputs;
+  variable name) and return the initial outputs (called on entering Initialization Mode, and
+  again if a parameter changes in it);
 - ``_advance(time, dt, inputs) -> outputs``: step it from ``time`` by ``dt`` [s] with the inputs
   (value-reference order) and return the outputs.
 
@@ -20,9 +21,14 @@ from fmus.runtime.variables import Value
 
 
 class DelegatingSlave:
-    """``exit_initialization_mode`` and ``do_step`` through ``self.io``."""
+    """``enter_initialization_mode``, ``exit_initialization_mode`` and ``do_step`` through
+    ``self.io``: the component is built on entering Initialization Mode, so its outputs are
+    valid there, and rebuilt if a parameter changes before the end of it."""
 
     io: SlaveIO
+
+    def enter_initialization_mode(self) -> None:
+        self.io.enter_initialization(self._create)
 
     def exit_initialization_mode(self) -> None:
         self.io.initialize(self._create)

@@ -14,10 +14,17 @@ and release the Python slave object a second time when the instance is freed, wh
 the heap. So a failure is logged through the FMU logger with its real message (status error)
 and reported the only other way the libraries offer: ``doStep`` returns false (fmi*Discard).
 The instance is then failed: its outputs are NaN and every further ``doStep`` is refused with
-the same message. Parameters out of range are rejected the same way in
-``exitInitializationMode``: neither library looks at its return value, so the rejection is the
+the same message. Parameters out of range are rejected the same way when the component is built:
+neither library looks at the return value of the initialization calls, so the rejection is the
 logged error (which a master treats as the rejection of its set-up) and the refusal of the first
 ``doStep``.
+
+Initialization (FMI 2.0 section 4.2.4, FMI 3.0 section 4.2.2): ``enterInitializationMode``
+builds the component from the values set before it, so every output is valid in Initialization
+Mode, where a master may read it (OMSimulator does). A parameter set to another value in
+Initialization Mode marks the build stale; the next get, or ``exitInitializationMode``, rebuilds
+it from the parameters then set. Inputs do not enter the initial outputs (modelDescription.xml's
+InitialUnknowns depend on the parameters only): an input set then changes no output.
 """
 
 from __future__ import annotations
@@ -79,6 +86,10 @@ class SlaveIO:
         self._output_references = list(range(self._outputs.start, self._outputs.stop))
         self.initialized = False
         self.failure: str | None = None
+        self._create: Create | None = None
+        """The slave's build function, from ``enterInitializationMode`` on."""
+        self._stale = False
+        """A parameter changed in Initialization Mode since the last build."""
 
     # ----------------------------------------------------------------------------------------
     # Values
@@ -87,6 +98,8 @@ class SlaveIO:
     def get_reals(self, references: Sequence[int]) -> list[float]:
         """Get of Real (Float64) values, with a fast path for what a master reads every step:
         all outputs."""
+        if self._stale:
+            self._build()
         if references == self._output_references:
             return self.values[self._outputs]
         return self.get_values("Real", references)
@@ -102,6 +115,8 @@ class SlaveIO:
     def get_values(self, kind: str, references: Sequence[int]) -> list[Any]:
         """Get of ``kind`` values; a reference that is not a ``kind`` variable logs an error and
         gives the kind's placeholder (NaN, 0, false or "")."""
+        if self._stale:
+            self._build()
         variables, values = self.table.variables, self.values
         out = []
         for r in references:
@@ -124,7 +139,10 @@ class SlaveIO:
                 and (variable.causality == "input" or
                      (variable.causality == "parameter" and not self.initialized))
             ):  # fmt: skip
-                self.values[r] = _CAST[kind](value)
+                cast = _CAST[kind](value)
+                if variable.causality == "parameter" and self._create is not None:
+                    self._stale = self._stale or cast != self.values[r]
+                self.values[r] = cast
             else:
                 self.error(f"{self._function('Set', kind)}: {self._refusal(r, kind)}; ignored")
 
@@ -176,21 +194,37 @@ class SlaveIO:
         self.values[self._outputs] = [math.nan] * self._output_count
         self.error(message)
 
+    def enter_initialization(self, create: Create) -> None:
+        """Build the component from the values set so far and publish its initial outputs (the
+        body of ``enter_initialization_mode``); ``create`` rebuilds it after a parameter change."""
+        self._create = create
+        self._build()
+
     def initialize(self, create: Create) -> None:
-        """Build the component from the parameters and publish its initial outputs (the body
-        of ``exit_initialization_mode``); a rejection is logged and fails the instance.
+        """End initialization (the body of ``exit_initialization_mode``): rebuild if a parameter
+        changed since the last build (or build, for a host that skipped
+        ``enterInitializationMode``); parameters are fixed from here on."""
+        if self._create is None or self._stale:
+            self._create = create
+            self._build()
+        self.initialized = True
+
+    def _build(self) -> None:
+        """Build the component from the parameters and publish its outputs; a rejection is
+        logged and fails the instance (until a later build succeeds).
 
         A :class:`hvfmu.parameters.ParameterError` (names in the FMU's variable names: a slave
         that nests parameter sets renames them) is logged as ``rejected parameter NAME =
         VALUE: REASON``; any other failure with its exception type and place."""
+        self._stale = False
+        self.failure = None
         try:
-            self._publish(create(self.parameters()))
+            self._publish(self._create(self.parameters()))
         except ParameterError as exc:
             plural = "s" if len(exc.names) > 1 else ""
             self._fail(f"rejected parameter{plural} {exc.statement()}")
         except Exception as exc:  # any failure, reported through the FMU logger: never raise
             self._fail(f"initialization failed: {describe(exc)}")
-        self.initialized = True
 
     def step(self, advance: Advance, time: float, dt: float) -> bool:
         """One ``do_step``: advance the component and publish its outputs; False (fmi*Discard)

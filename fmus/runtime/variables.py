@@ -8,8 +8,9 @@ the table; parameters come first, then inputs, then outputs, so that the slave r
 and writes its outputs as contiguous slices.
 
 All parameters have variability ``fixed`` (set before the end of initialization): the hvfmu
-components are built from them once, in ``exitInitializationMode``. Real inputs and outputs are
-``continuous``; outputs have ``initial="calculated"`` (valid right after initialization).
+components are built from them in ``enterInitializationMode`` (again if one changes before the end
+of initialization: :mod:`fmus.runtime.slave_io`). Real inputs and outputs are ``continuous``;
+outputs have ``initial="calculated"`` (valid from ``enterInitializationMode`` on).
 """
 
 from __future__ import annotations
