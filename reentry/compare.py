@@ -41,8 +41,8 @@ _DESCRIPTION = """\
 Run one SSP scenario once per control law and compare the flights: overlaid paper-style plots
 and a metrics table (printed, and written as metrics.csv and metrics.md).
 
-Each run is `python orchestration/run.py SCENARIO --set controller.law=LAW` plus the paper's
-gains of that law times each --gain-scales factor, in its own process; the scenario's own law
+Each run is `python orchestration/run.py SCENARIO --set controller.law=CODE` (the law's code)
+plus the paper's gains of that law times each --gain-scales factor, in its own process; the scenario's own law
 and gains are replaced. The registered laws' paper gains k1, k2, k3, k4:
 {gains}"""
 
@@ -115,7 +115,7 @@ def run_specs(laws: Sequence[str], scales: Sequence[float]) -> list[RunSpec]:
                 raise ValueError(f"gain scale {scale!r} must be positive")
             suffix = "" if scale == 1 else f" {scale:g}K"
             gains = law_named(law).paper_gains
-            sets = (f"controller.law={law}",
+            sets = (f"controller.law={law_named(law).code}",
                     *(f"controller.{name}={scale * value!r}"
                       for name, value in gains._asdict().items()))
             specs.append(RunSpec(law + suffix, (law + suffix).replace(" ", "-"), sets))

@@ -10,9 +10,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from hvfmu.control.laws import law_coded
 from orchestration.results import Results
 from reentry.flight_plots import ReferenceTable, write_plots
 from reentry.flight_results import Envelope, FlightRecord, fault_onset, flight_metrics
+
+
+def law_title(code: object) -> str:
+    """The name of the law with ``code`` (the controller's ``law``), else the code as given."""
+    try:
+        return law_coded(code).name
+    except KeyError:
+        return "" if code is None else str(code)
 
 
 def write_flight_products(result_dir: Path, results: Results, summary: dict) -> dict:
@@ -25,7 +34,7 @@ def write_flight_products(result_dir: Path, results: Results, summary: dict) -> 
     except (OSError, ValueError):  # no readable database: the metric is left out, not the run
         envelope = None
     metrics = flight_metrics(record, fault_time, envelope)
-    title = f"{summary.get('name', 'flight')}: {parameters.get('controller.law', '')} " \
+    title = f"{summary.get('name', 'flight')}: {law_title(parameters.get('controller.law'))} " \
             f"({summary.get('status', '')})"
     reference = ReferenceTable.for_run(parameters)
     plots = write_plots(Path(result_dir), {"": record}, fault_time, reference, title)

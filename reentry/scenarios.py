@@ -81,7 +81,8 @@ PARAMETER_SET = "scenario"
 NAMESPACES = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
               "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
               "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
-              "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations"}
+              "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
+              "oms": "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"}
 _MASTER_NS = "urn:org.hvfmu:master:1"
 _FMU_TYPE = "application/x-fmu-sharedlibrary"
 _KEYS = {"description", "base", "law", "gain_scale", "set", "models"}
@@ -153,7 +154,7 @@ def _resolve(name: str, entries: Mapping[str, Mapping], seen: tuple[str, ...] = 
     if "law" in entry:
         law = law_named(entry["law"])
         scale = float(entry.get("gain_scale", 1.0))
-        values["controller.law"] = law.name
+        values["controller.law"] = law.code
         values.update({f"controller.{k}": scale * v for k, v in law.paper_gains._asdict().items()})
     values.update(entry.get("set", {}))
     models.update(entry.get("models", {}))
@@ -274,6 +275,19 @@ def _connector(parent: etree._Element, variable: Variable, units: set[str]) -> N
         units.add(variable.unit)
 
 
+def _openmodelica_annotation(system: etree._Element) -> None:
+    """OMSimulator's fixed-step master at :data:`STEP_SIZE`, where its reader looks: the first
+    ``ssc:Annotation`` of the system, prefixes ``ssc``/``oms`` as written (it matches names, not
+    namespaces). Without it OMSimulator's command line cannot create the system; ``oms-ma`` is
+    its fixed-step (Jacobi) master, ``relativeTolerance`` its default (the FMUs are fixed-step)."""
+    annotations = etree.SubElement(system, _q("ssd", "Annotations"))
+    annotation = etree.SubElement(annotations, _q("ssc", "Annotation"), type="org.openmodelica")
+    information = etree.SubElement(etree.SubElement(annotation, _q("oms", "Annotations")),
+                                   _q("oms", "SimulationInformation"))
+    etree.SubElement(information, _q("oms", "FixedStepMaster"), description="oms-ma",
+                     stepSize=repr(STEP_SIZE), relativeTolerance="0.0001")
+
+
 def system_structure(scenario: Scenario) -> bytes:
     """The scenario's ``SystemStructure.ssd``."""
     wiring = connections(scenario)
@@ -300,6 +314,7 @@ def system_structure(scenario: Scenario) -> bytes:
     for start, output, end, name in wiring:
         etree.SubElement(links, _q("ssd", "Connection"), startElement=start,
                          startConnector=output, endElement=end, endConnector=name)
+    _openmodelica_annotation(system)
     _unit_elements(root, "ssd", units)
     experiment = etree.SubElement(root, _q("ssd", "DefaultExperiment"), startTime="0",
                                   stopTime=repr(stop_time()))

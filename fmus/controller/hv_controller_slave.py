@@ -1,9 +1,10 @@
 """HvController: the pythonfmu slave of :class:`hvfmu.control.controller.AttitudeController`.
 
-Variables: :mod:`fmus.controller.variables`. The nominal model's aerodynamic database is the FMU's
-resource ``aero_database.json``. A doStep from t_k runs one controller sample on the inputs set
-for t_k (measurements at t_k, reference at t_k+1 in the default Gauss-Seidel order); the commands
-are the outputs at t_k+1. Before the first step the outputs are 0.
+Variables: :mod:`fmus.controller.variables` (``law`` is a law's code, :mod:`hvfmu.control.laws`).
+The nominal model's aerodynamic database is the FMU's resource ``aero_database.json``. A doStep
+from t_k runs one controller sample on the inputs set for t_k (measurements at t_k, reference at
+t_k+1 in the default Gauss-Seidel order); the commands are the outputs at t_k+1. Before the first
+step the outputs are 0.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from fmus.runtime.aero import aero_database
 from fmus.runtime.component_io import ComponentIO
 from fmus.runtime.slave import DelegatingSlave
 from hvfmu.control.controller import MEASUREMENT_NAMES, AttitudeController, ControllerParams
+from hvfmu.control.laws import law_coded, law_codes
 from hvfmu.control.nominal_model import NominalModel
 from hvfmu.parameters import ParameterError
 
@@ -37,6 +39,10 @@ class HvController(DelegatingSlave, Fmi2Slave):
         self._step_warned = False
 
     def _create(self, parameters: dict) -> list[float]:
+        try:
+            parameters["law"] = law_coded(parameters["law"]).name
+        except KeyError:
+            raise ParameterError("law", parameters["law"], f"must be one of {law_codes()}") from None
         law = {k: v for k, v in parameters.items() if not k.startswith(_NOMINAL)}
         nominal = {k.removeprefix(_NOMINAL): v for k, v in parameters.items() if k not in law}
         try:

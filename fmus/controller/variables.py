@@ -9,7 +9,14 @@ from __future__ import annotations
 
 from fmus.actuator.variables import TABLE as ACTUATOR_TABLE
 from fmus.reference.variables import TABLE as REFERENCE_TABLE
-from fmus.runtime.variables import Variable, VariableTable, field_parameter, real_input, real_output
+from fmus.runtime.variables import (
+    Variable,
+    VariableTable,
+    field_parameter,
+    parameter,
+    real_input,
+    real_output,
+)
 from fmus.vehicle.variables import TABLE as VEHICLE_TABLE
 from hvfmu.actuators import FIN_NAMES
 from hvfmu.control.controller import MEASUREMENT_NAMES, REFERENCE_NAMES, ControllerParams
@@ -21,9 +28,17 @@ _N = _D.nominal
 _PAPER_GAINS = ", ".join(f"{name} {', '.join(f'{k:g}' for k in law_named(name).paper_gains)}"
                          for name in law_names())
 
+_CODES = [law_named(name).code for name in law_names()]
+
+LAW = parameter("law", law_named(_D.law).code,
+                "Control law by code: " + ", ".join(f"{law_named(n).code} = {n}" for n in law_names())
+                + f" (INDI requires k1 = k2 = 0; paper gains: {_PAPER_GAINS})",
+                minimum=min(_CODES), maximum=max(_CODES))
+"""``law``: an Integer (OMSimulator imports no String connector or value), the code of a law in
+:mod:`hvfmu.control.laws`; the slave builds the controller of the law of that name."""
+
 _PARAMETERS = (
-    field_parameter(_D, "law", f"Control law: {', '.join(law_names())} (INDI requires k1 = k2 = 0; "
-                    f"paper gains: {_PAPER_GAINS})"),
+    LAW,
     field_parameter(_D, "k1", "Twisting gain k1 on the smoothed attitude-error direction", "rad/s2"),
     field_parameter(_D, "k2", "Twisting gain k2 on the smoothed error-rate direction", "rad/s2"),
     field_parameter(_D, "k3", "Linear gain k3 on the attitude error", "1/s2"),

@@ -1,9 +1,11 @@
 """The control laws: a registry of small classes, and the expressions of NDI-TW (21), INDI-TW (46)
 and INDI (Remark 5).
 
-A law is a :class:`ControlLaw` subclass with its ``name``, the paper's ``paper_gains`` and its
-``command`` (the fin command from the law's signals, :class:`LawSignals`), registered once with
-:func:`register_law`; :func:`law_named` and :func:`law_names` read the registry, and
+A law is a :class:`ControlLaw` subclass with its ``name``, its ``code`` (the integer that selects
+it where only numbers pass, as the HvController FMU's Integer parameter ``law``: 1 NDI-TW,
+2 INDI-TW, 3 INDI), the paper's ``paper_gains`` and its ``command`` (the fin command from the
+law's signals, :class:`LawSignals`), registered once with :func:`register_law`; :func:`law_named`,
+:func:`law_coded` and :func:`law_names` read the registry, and
 :class:`hvfmu.control.controller.ControllerParams` accepts every registered name. A new law is
 one new class (``docs/control.md``, "How to add a law").
 
@@ -100,9 +102,11 @@ class LawSignals:
 
 
 class ControlLaw:
-    """One control law: its name, the paper's gains and its fin command (subclass, register)."""
+    """One control law: its name, its code (a positive integer, unique among the registered
+    laws), the paper's gains and its fin command (subclass, register)."""
 
     name: ClassVar[str]
+    code: ClassVar[int]
     paper_gains: ClassVar[TwistingGains]
 
     @classmethod
@@ -120,9 +124,17 @@ _REGISTRY: dict[str, type[ControlLaw]] = {}
 
 
 def register_law(law: type[ControlLaw]) -> type[ControlLaw]:
-    """Register ``law`` under its name (a class decorator; a name is registered once)."""
+    """Register ``law`` under its name (a class decorator; a name and a code are registered
+    once)."""
     if law.name in _REGISTRY and _REGISTRY[law.name] is not law:
         raise ValueError(f"a control law named {law.name!r} is already registered")
+    code = getattr(law, "code", None)
+    if not (type(code) is int and code > 0):
+        raise ValueError(f"control law {law.name!r}: code {code!r} is not a positive integer")
+    taken = next((other for other in _REGISTRY.values()
+                  if other.code == law.code and other.name != law.name), None)
+    if taken is not None:
+        raise ValueError(f"control law {law.name!r}: code {code} is taken by {taken.name!r}")
     _REGISTRY[law.name] = law
     return law
 
@@ -135,6 +147,19 @@ def unregister_law(name: str) -> None:
 def law_names() -> tuple[str, ...]:
     """The registered laws' names, in registration order."""
     return tuple(_REGISTRY)
+
+
+def law_codes() -> str:
+    """The registered codes with their laws' names: ``1 NDI-TW, 2 INDI-TW, 3 INDI``."""
+    return ", ".join(f"{law.code} {law.name}" for law in _REGISTRY.values())
+
+
+def law_coded(code: int) -> type[ControlLaw]:
+    """The registered law with ``code`` (KeyError naming the registered codes)."""
+    for law in _REGISTRY.values():
+        if law.code == code:
+            return law
+    raise KeyError(f"control law code {code!r} is not one of {law_codes()}")
 
 
 def law_named(name: str) -> type[ControlLaw]:
@@ -150,6 +175,7 @@ class NdiTwisting(ControlLaw):
     """NDI-TW (21): the full nominal model, B linearised at zero deflection."""
 
     name = "NDI-TW"
+    code = 1
     paper_gains = TwistingGains(0.8, 0.7, 2.0, 2.0)
 
     @classmethod
@@ -164,6 +190,7 @@ class IncrementalTwisting(ControlLaw):
     """INDI-TW (46): B only (partial model knowledge), at the measured fins u0."""
 
     name = "INDI-TW"
+    code = 2
     paper_gains = TwistingGains(0.8, 0.7, 2.0, 2.0)
 
     @classmethod
@@ -179,6 +206,7 @@ class Incremental(IncrementalTwisting):
     """INDI (Remark 5): INDI-TW without the twisting part, k1 = k2 = 0."""
 
     name = "INDI"
+    code = 3
     paper_gains = TwistingGains(0.0, 0.0, 2.2, 2.0)
 
     @classmethod

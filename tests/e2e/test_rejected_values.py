@@ -45,9 +45,9 @@ JOINT = [
     ("controller", "nominal_Ixz", "1000", "rejected parameters nominal_Ixx, nominal_Iyy, "
      "nominal_Izz, nominal_Ixy, nominal_Ixz, nominal_Iyz = 100.0, 5600.0, 5700.0, 0.0, 1000.0, "
      "0.0: the inertia tensor is not positive definite"),
-    ("controller", "law", "PID", "rejected parameter law = 'PID': must be one of NDI-TW, INDI-TW, "
-     "INDI"),
-    ("controller", "law", "INDI", "rejected parameters k1, k2 = 0.8, 0.7: law INDI is INDI-TW "
+    ("controller", "law", "0", "controller.law = 0 is below its minimum 1"),
+    ("controller", "law", "4", "controller.law = 4 is above its maximum 3"),
+    ("controller", "law", "3", "rejected parameters k1, k2 = 0.8, 0.7: law INDI is INDI-TW "
      "with k1 = k2 = 0 (Remark 5)"),
     ("controller", "lpf_cutoff", "150", "rejected parameter lpf_cutoff = 150.0: must lie below the "
      "Nyquist frequency 1 / (2 dt) = 100 Hz"),

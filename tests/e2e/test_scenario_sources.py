@@ -110,11 +110,23 @@ def test_scenario_states_the_masters_step_order_and_the_osp_step(name):
     assert osp[0].get("baseStepSize") == "0.005"
 
 
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_scenario_states_omsimulators_fixed_step_master_first_on_the_system(name):
+    """OMSimulator reads only the system's first ssc:Annotation and matches prefixed names."""
+    first = ssd_tree(name).find("ssd:System/ssd:Annotations/ssc:Annotation", SSD_NS)
+    assert first.get("type") == "org.openmodelica"
+    [master] = first.iter("{*}FixedStepMaster")
+    assert [e.prefix for e in (first, *first.iterdescendants())] == ["ssc", "oms", "oms", "oms"]
+    assert [etree.QName(e).localname for e in master.iterancestors()][:3] == [
+        "SimulationInformation", "Annotations", "Annotation"]
+    assert (master.get("description"), master.get("stepSize")) == ("oms-ma", "0.005")
+
+
 def _case(d_bar=0.0, law="INDI-TW", gain_scale=1.0, fault=False, noise=False) -> dict:
     """The scenario's defining parameters, from the paper's section IV and the issue."""
     gains = law_named(law).paper_gains._asdict()
     case = {"vehicle.d_bar": d_bar, "vehicle.noise_enabled": noise,
-            "actuator.noise_enabled": noise, "controller.law": law,
+            "actuator.noise_enabled": noise, "controller.law": law_named(law).code,
             **{f"controller.{k}": gain_scale * v for k, v in gains.items()}}
     if fault:
         case.update({"actuator.fault_fin": 1, "actuator.fault_time": 10.0,

@@ -16,6 +16,7 @@ from hvfmu.control.controller import (
     AttitudeController,
     ControllerParams,
 )
+from hvfmu.control.laws import law_coded, law_named
 from hvfmu.control.nominal_model import NominalModel
 from hvfmu.dynamics.vehicle import OUTPUT_NAMES, Vehicle, VehicleParams
 from tests.fmus.fmi_support import DT, communication_times, simulate
@@ -85,7 +86,7 @@ def test_outputs_for_recorded_inputs_match_the_controller_bit_for_bit(fmu_dir, d
 
 NOMINAL = NominalModel()
 PARAMETER_CASES: dict[str, tuple[object, dict[str, object]]] = {
-    "law": ("NDI-TW", {}),
+    "law": (law_named("NDI-TW").code, {}),
     "k1": (1.6, {}),
     "k2": (1.4, {}),
     "k3": (4.0, {}),
@@ -107,6 +108,9 @@ PARAMETER_CASES: dict[str, tuple[object, dict[str, object]]] = {
 
 
 def params(settings: dict[str, object]) -> ControllerParams:
+    """The controller of the FMU's parameter values (``law`` a law's code)."""
+    if "law" in settings:
+        settings = {**settings, "law": law_coded(settings["law"]).name}
     law = {k: v for k, v in settings.items() if not k.startswith("nominal_")}
     nominal = {k.removeprefix("nominal_"): v for k, v in settings.items() if k not in law}
     return ControllerParams(**law, nominal=NominalModel(**nominal))

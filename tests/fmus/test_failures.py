@@ -68,8 +68,8 @@ class Instance:
     ("model", "name", "value", "message"),
     [
         ("HvVehicle", "mass", -1.0, "rejected parameter mass = -1.0: must be positive"),
-        ("HvController", "law", "PID", "rejected parameter law = 'PID': must be one of NDI-TW, "
-         "INDI-TW, INDI"),
+        ("HvController", "law", 7, "rejected parameter law = 7: must be one of 1 NDI-TW, "
+         "2 INDI-TW, 3 INDI"),
         ("HvController", "nominal_Ixx", 0.0, "rejected parameter nominal_Ixx = 0.0: must be "
          "positive"),
         ("HvActuator", "fault_fin", 7, "rejected parameter fault_fin = 7: must lie in [0, 4]"),

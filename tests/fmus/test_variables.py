@@ -13,6 +13,7 @@ from fmus.runtime.variables import Variable, VariableTable, parameter, real_inpu
 from fmus.vehicle.variables import TABLE as VEHICLE
 from hvfmu.actuators import ActuatorParams
 from hvfmu.control.controller import ControllerParams
+from hvfmu.control.laws import law_named, law_names
 from hvfmu.control.nominal_model import NominalModel
 from hvfmu.dynamics.vehicle import VehicleParams
 
@@ -98,7 +99,8 @@ def test_controller_parameters_are_the_controller_and_nominal_model_fields():
     assert [v.name for v in CONTROLLER.of("parameter")] == own + nominal
     for v in CONTROLLER.of("parameter"):
         owner, name = (defaults.nominal, v.name[8:]) if v.name in nominal else (defaults, v.name)
-        assert v.start == getattr(owner, name)
+        default = getattr(owner, name)
+        assert v.start == (law_named(default).code if name == "law" else default)
 
 
 def test_enumerations_document_their_values():
@@ -108,7 +110,10 @@ def test_enumerations_document_their_values():
         assert text in fault_type.description
     assert (fault_type.minimum, fault_type.maximum) == (0, 4)
     law = next(v for v in CONTROLLER.variables if v.name == "law")
-    assert "NDI-TW, INDI-TW, INDI" in law.description
+    assert law.type == "Integer"  # OMSimulator imports no String connector or .ssv value
+    for name in law_names():
+        assert f"{law_named(name).code} = {name}" in law.description
+    assert (law.minimum, law.maximum) == (1, 3)
 
 
 def test_angles_display_in_degrees():

@@ -16,6 +16,8 @@ from hvfmu.control.laws import (
     ControlLaw,
     IncrementalTwisting,
     LawSignals,
+    law_coded,
+    law_named,
     law_names,
     register_law,
     unregister_law,
@@ -43,6 +45,7 @@ class Damped(ControlLaw):
     stiffer linear part (an incremental PD law)."""
 
     name = "toy-INDI-PD"
+    code = 101
     paper_gains = TwistingGains(0.0, 0.0, 3.0, 2.5)
 
     @classmethod
@@ -74,6 +77,20 @@ def test_a_registered_law_is_flown_by_the_controller(toy_law):
     assert np.all(np.degrees(result.rms_errors(1.0)) < 2.0)  # it tracks once the start settles
 
 
+def test_a_law_is_found_by_its_code_and_needs_a_code_of_its_own(toy_law):
+    assert [(law_named(n).code, n) for n in ("NDI-TW", "INDI-TW", "INDI")] == [
+        (1, "NDI-TW"), (2, "INDI-TW"), (3, "INDI")]  # the FMU's law values (docs/fmus.md)
+    assert law_coded(toy_law.code) is toy_law
+    with pytest.raises(KeyError, match="code 7 is not one of 1 NDI-TW, 2 INDI-TW, 3 INDI, 101"):
+        law_coded(7)
+    for code, reason in ((1, "code 1 is taken by 'NDI-TW'"), (0, "code 0 is not a positive integer"),
+                         ("4", "code '4' is not a positive integer")):
+        clash = type("Clash", (Damped,), {"name": "clash", "code": code})
+        with pytest.raises(ValueError, match=reason):
+            register_law(clash)
+    assert "clash" not in law_names()
+
+
 def test_an_unregistered_law_is_refused_by_name():
     with pytest.raises(ParameterError, match="must be one of NDI-TW, INDI-TW, INDI"):
         ControllerParams(law="toy-INDI-PD")
@@ -87,7 +104,7 @@ def test_a_scenario_added_to_the_catalogue_is_assembled_and_flown(tmp_path, fmu_
     (folder / "scenarios.toml").write_text(CATALOGUE.read_text(encoding="utf-8") + TOY_SCENARIO)
     toy = Catalogue.load(folder / "scenarios.toml").resolve("toy")
     fault = Catalogue.load().resolve("fault")
-    assert toy.values == {**fault.values, "vehicle.d_bar": 0.05, "controller.law": "INDI",
+    assert toy.values == {**fault.values, "vehicle.d_bar": 0.05, "controller.law": law_named("INDI").code,
                           "controller.k1": 0.0, "controller.k2": 0.0, "controller.k3": 2.2,
                           "controller.k4": 2.0}
     messages = []
@@ -95,7 +112,7 @@ def test_a_scenario_added_to_the_catalogue_is_assembled_and_flown(tmp_path, fmu_
     assert messages == [f"reentry: packed {archive}"]
     resolved = {f"{p.component}.{p.variable}": p.value
                 for p in load_scenario(archive, tmp_path / "work").parameters}  # schema-valid
-    assert resolved["vehicle.d_bar"] == 0.05 and resolved["controller.law"] == "INDI"
+    assert resolved["vehicle.d_bar"] == 0.05 and resolved["controller.law"] == law_named("INDI").code
     assert resolved["actuator.fault_eta"] == 0.5  # from its base
     out = tmp_path / "out"
     assert main([str(archive), "--no-build", "--quiet", "--stop-time", "0.05",
