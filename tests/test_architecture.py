@@ -32,9 +32,9 @@ MAY_IMPORT = {
 
 PROJECT = {"hvfmu", "fmus", "orchestration", "reentry", "tests", "benchmarks"}
 
-OPTIONAL = {"libcosimpy", "ecospy"}
-"""Optional dependencies (the ``interop`` extra): imported where used, so the master runs
-without them."""
+OPTIONAL = {"libcosimpy", "ecospy", "OMSimulator"}
+"""Optional dependencies (the ``interop`` extra; OMSimulator, built from source): imported where
+used, so the master runs without them."""
 
 DEFERRED = {
     "benchmarks/bench_cosim.py": "each flight's child process times its own imports",

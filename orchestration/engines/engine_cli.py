@@ -49,11 +49,12 @@ class EngineError(Exception):
 
 @dataclass(frozen=True)
 class RunPlan:
-    """A run as this project's reader resolves the archive: times in s, the outputs in the
-    master's recording order, the names of the parameter sets the SSD binds and the start
-    values the master would apply (to read back from the engine)."""
+    """A run as this project's reader resolves the archive: the top-level system's name, times
+    in s, the outputs in the master's recording order, the names of the parameter sets the SSD
+    binds and the start values the master would apply (to read back from the engine)."""
 
     ssp_path: Path
+    system_name: str
     start_time: float
     stop_time: float
     step_size: float
@@ -106,10 +107,11 @@ def plan_run(scenario: Path, stop_time: float | None, work_dir: Path) -> RunPlan
     steps = step_count(system.start_time, system.stop_time, system.step_size)
     try:
         sets = parameter_set_names(system.ssd_path)
+        system_name = parse_xml(system.ssd_path).getroot().find(f"{{{SSD_NS}}}System").get("name")
     except etree.XMLSyntaxError as exc:  # the reader validated them: not expected
         raise ScenarioError(f"{system.ssd_path}: {exc}") from None
-    return RunPlan(scenario.resolve(), system.start_time, system.stop_time, system.step_size,
-                   steps, tuple(ValueStores(system.components).slots), sets,
+    return RunPlan(scenario.resolve(), system_name, system.start_time, system.stop_time,
+                   system.step_size, steps, tuple(ValueStores(system.components).slots), sets,
                    system.start_values)
 
 
