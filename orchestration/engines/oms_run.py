@@ -87,11 +87,11 @@ def _load_package(installation: Installation) -> None:
     spec.loader.exec_module(module)
 
 
-def accumulated_stop(plan: RunPlan) -> float:
+def accumulated_stop(start_time: float, step_size: float, steps: int) -> float:
     """``t_N`` as OMSimulator's clock forms it: ``h`` added ``N`` times to the start [s]."""
-    time = plan.start_time
-    for _ in range(plan.steps):
-        time += plan.step_size
+    time = start_time
+    for _ in range(steps):
+        time += step_size
     return time
 
 
@@ -138,7 +138,7 @@ def run(plan: RunPlan) -> EngineRun:
         tempfile.tempdir = scratch  # the API's own temporary folders (mkdtemp) go there too
         log, result = work / "oms.log", work / "result.mat"
         Capi.setLogFile(str(log))
-        stop = accumulated_stop(plan)
+        stop = accumulated_stop(plan.start_time, plan.step_size, plan.steps)
         elapsed = stopwatch()
         try:
             model = SSP(str(plan.ssp_path), temp_dir=str(work / "ssp")).instantiate()

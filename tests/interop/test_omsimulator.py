@@ -1,0 +1,112 @@
+"""The unchanged fault archive under OpenModelica's OMSimulator, through both of its importers: the
+Python API (``python -m orchestration.engines.oms_run``) and the command line (``OMSimulator
+fault.ssp``). Skipped where OMSimulator is not installed (``OMSIMULATOR_HOME``, or its Python
+package on ``PYTHONPATH``: docs/interop_import.md).
+
+Each run must initialize and reach its stop time with no ``error:`` line, and equal our Jacobi
+master with Ecos's clock (``--clock accumulate``, OMSimulator's ``t_{k+1} = t_k + h``) on every
+recorded signal within :data:`TOLERANCE` of the signal's scale (its largest magnitude in the
+run, at least 1). Why not bit for bit: OMSimulator steps an FMU from ``t_k`` by ``t_{k+1} - t_k``,
+which differs from ``h`` (what Ecos and our master pass) by up to an ulp of ``t`` (2.8e-14 s
+below 256 s, 6e-12 of h), and the vehicle integrates with the step it is given. The closed loop
+is well conditioned (an initial angle of attack moved by 4e-14 of itself moves every recorded
+value by at most 7.4e-14 of itself: tests/e2e/cross_machine_record.py), so the runs should agree
+to about 1e-12 of scale; measured over the whole reentry: 1.9e-12 (and 0, bit for bit, against
+the master given the same step sizes). 1e-9 leaves that a factor 500, and a real change stands
+far above it (d_bar 0.1 -> 0.1001 moves every flight metric by 1e-6 of itself or more).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+from fmus.c_host.launch import host_environment
+from orchestration.engines.engine_cli import EngineError
+from orchestration.engines.oms_run import accumulated_stop, error_lines, find_installation, read_result
+from orchestration.results import Results
+from reentry.scenarios import SYSTEM
+from tests.interop.interop_support import Run, engine_command, master_command, run_all
+
+HORIZON = 12.0  # s: 2400 steps, the fault onset at 10 s and 2 s of faulty flight
+TOLERANCE = 1e-9
+"""Of each signal's scale (see the module docstring)."""
+FAULT_TIME = 10.0
+
+
+def _installation():
+    try:
+        return find_installation()
+    except EngineError as exc:
+        return exc
+
+
+INSTALLATION = _installation()
+pytestmark = pytest.mark.skipif(isinstance(INSTALLATION, EngineError),
+                                reason=f"OMSimulator is not installed here: {INSTALLATION}")
+
+
+def assert_agrees(theirs: Results, ours: Results) -> None:
+    """Same columns and time grid (bit for bit), every signal within TOLERANCE of its scale."""
+    assert theirs.names == ours.names
+    assert theirs.time.tolist() == ours.time.tolist()
+    scale = np.maximum(np.max(np.abs(ours.values), axis=0), 1.0)
+    excess = np.abs(theirs.values - ours.values) / scale
+    column = int(np.argmax(excess.max(axis=0)))
+    assert excess.max() <= TOLERANCE, f"{ours.names[column]}: {excess.max():.3g} of its scale"
+
+
+def _fly(archive, tmp_path, stop_time: float | None, timeout: float = 600) -> dict[str, Run]:
+    outs = {"engine": tmp_path / "oms", "master": tmp_path / "master"}
+    return run_all({"engine": engine_command("oms", archive, outs["engine"], stop_time),
+                    "master": master_command(archive, outs["master"], stop_time, "accumulate")},
+                   outs, timeout=timeout)
+
+
+def test_python_api_runs_the_fault_archive_as_our_jacobi_master(fault_archive, tmp_path):
+    runs = _fly(fault_archive, tmp_path, HORIZON)
+    ours, theirs = runs["master"].results, runs["engine"].results
+    assert len(ours.time) == round(HORIZON / 0.005) + 1
+    assert_agrees(theirs, ours)
+    after = ours.time > FAULT_TIME + 0.01  # the fault is in the horizon: fin 1 halved after it
+    np.testing.assert_allclose(theirs.column("actuator.delta_eff_1")[after],
+                               0.5 * theirs.column("actuator.delta_1")[after], rtol=1e-12)
+    assert runs["engine"].summary["step_size_set"] == 0.005  # from the archive's annotations
+    assert runs["engine"].summary["parameters_read_back"] == \
+        runs["master"].summary["settings"]["parameters"]
+
+
+@pytest.mark.slow
+def test_python_api_flies_the_whole_reentry_as_our_jacobi_master(fault_archive, tmp_path):
+    runs = _fly(fault_archive, tmp_path, None, timeout=1800)
+    assert runs["master"].summary["status"] == "completed"
+    assert_agrees(runs["engine"].results, runs["master"].results)
+
+
+def test_command_line_runs_the_unchanged_archive_with_no_error(fault_archive, tmp_path):
+    """``OMSimulator fault.ssp`` takes the step from the archive's OMSimulator annotation and
+    the FMUs' interpreter from the environment (docs/interop_import.md). Its stop time is the
+    accumulated t_N (it ignores the SSD's stopTime; a stop between two of its points would cut
+    the last step short). Like any host that unloads pythonfmu FMUs, it may crash in the
+    interpreter's finalization after the results are written (docs/interop_import.md)."""
+    if INSTALLATION.command is None:
+        pytest.skip("OMSimulator's command line is not installed here")
+    stop = accumulated_stop(0.0, 0.005, round(HORIZON / 0.005))
+    log, result = tmp_path / "oms.log", tmp_path / "result.mat"
+    done = subprocess.run(
+        [str(INSTALLATION.command), str(fault_archive), f"--stopTime={stop!r}",
+         f"--resultFile={result}", f"--logFile={log}", f"--tempDir={tmp_path}"],
+        cwd=tmp_path, env=host_environment(os.environ), capture_output=True, text=True,
+        timeout=900)  # fmt: skip
+    printed = (done.stdout + done.stderr).splitlines()
+    assert error_lines(log) == [] and not [line for line in printed if "error" in line.lower()]
+    assert done.returncode in (0, -11, -6), done.stderr[-2000:]  # -11, -6: the exit crash
+    master = run_all({"master": master_command(fault_archive, tmp_path / "master", HORIZON,
+                                               "accumulate")}, {"master": tmp_path / "master"})
+    ours = master["master"].results
+    names = [f"fault.{SYSTEM[0]}.{n}" for n in ours.names]  # model (the SSD's name), system
+    time, values = read_result(result, names)
+    assert_agrees(Results(ours.names, ours.types, time, values), ours)
