@@ -1,11 +1,13 @@
-"""One scenario under our master and under two independent engines (libcosim, Ecos).
+"""One scenario under our master and under independent engines (libcosim, Ecos, OMSimulator).
 
 Runs, each in a fresh process and one after the other (the machine is shared):
 
 - our master, Gauss-Seidel and Jacobi, with the default clock ``t_k = start + k * h``;
 - our master, Jacobi, with each engine's clock (``--clock nanoseconds`` for libcosim,
-  ``--clock accumulate`` for Ecos);
-- ``python -m orchestration.engines.libcosim_run`` and ``... ecos_run``.
+  ``--clock accumulate`` for Ecos and OMSimulator);
+- each engine's runner, ``python -m orchestration.engines.<engine>_run`` (:data:`ENGINES`; an
+  engine not installed here, such as OMSimulator without ``OMSIMULATOR_HOME``, is skipped with
+  the reason);
 
 and prints a table: engine, scenario, horizon, the largest absolute difference of any
 recorded signal (rows matched by step) from our Jacobi run with the default clock and from
@@ -26,11 +28,14 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from orchestration.engines.engine_cli import EngineError
+from orchestration.engines.oms_run import find_installation
 from orchestration.results import Results, read_csv
 from reentry.assembly import ensure_built
 
@@ -46,23 +51,55 @@ class Timed:
     process_s: float
 
 
-def configurations(archive: Path, stop_time: float) -> dict[str, tuple[list[str], str]]:
-    """Label -> (command line without --out, what the row is called in the table)."""
+def _oms_missing() -> str | None:
+    try:
+        find_installation()
+    except EngineError as exc:
+        return str(exc)
+    return None
+
+
+@dataclass(frozen=True)
+class Engine:
+    """An engine runner: its module's prefix (``orchestration.engines.<name>_run``), the table's
+    name for it, the master's clock that reproduces its communication points, and why it cannot
+    run here (None: it can)."""
+
+    name: str
+    title: str
+    clock: str
+    missing: Callable[[], str | None] = lambda: None
+
+
+ENGINES = (
+    Engine("libcosim", "libcosim (libcosimpy 0.0.6)", "nanoseconds"),
+    Engine("ecos", "Ecos (ecospy 0.7.2)", "accumulate"),
+    Engine("oms", "OMSimulator (Python API)", "accumulate", _oms_missing),
+)
+"""The engines compared; a new one is one more row (and its runner module)."""
+
+CLOCK_TITLES = {"nanoseconds": "libcosim's clock", "accumulate": "Ecos's and OMSimulator's clock"}
+
+
+def configurations(archive: Path, stop_time: float,
+                   engines: tuple[Engine, ...]) -> dict[str, tuple[list[str], str, str | None]]:
+    """Label -> (command line without --out, what the row is called in the table, the label of
+    our run with the same clock, None for the Gauss-Seidel row)."""
     master = [sys.executable, str(REPO / "orchestration" / "run.py"), str(archive), "--no-build",
               "--quiet", "--stop-time", repr(stop_time)]
     engine = [str(archive), "--no-build", "--stop-time", repr(stop_time)]
-    return {
-        "ours-gs": (master, "ours, Gauss-Seidel"),
-        "ours-jacobi": ([*master, "--jacobi"], "ours, Jacobi"),
-        "ours-jacobi-ns": ([*master, "--jacobi", "--clock", "nanoseconds"],
-                           "ours, Jacobi, libcosim's clock"),
-        "ours-jacobi-acc": ([*master, "--jacobi", "--clock", "accumulate"],
-                            "ours, Jacobi, Ecos's clock"),
-        "libcosim": ([sys.executable, "-m", "orchestration.engines.libcosim_run", *engine],
-                     "libcosim (libcosimpy 0.0.6)"),
-        "ecos": ([sys.executable, "-m", "orchestration.engines.ecos_run", *engine],
-                 "Ecos (ecospy 0.7.2)"),
+    rows: dict[str, tuple[list[str], str, str | None]] = {
+        "ours-gs": (master, "ours, Gauss-Seidel", None),
+        "ours-jacobi": ([*master, "--jacobi"], "ours, Jacobi", "ours-jacobi"),
     }
+    for clock in dict.fromkeys(e.clock for e in engines):
+        label = f"ours-jacobi-{clock}"
+        rows[label] = ([*master, "--jacobi", "--clock", clock], f"ours, Jacobi, "
+                       f"{CLOCK_TITLES.get(clock, clock)}", label)
+    for e in engines:
+        rows[e.name] = ([sys.executable, "-m", f"orchestration.engines.{e.name}_run", *engine],
+                        e.title, f"ours-jacobi-{e.clock}")
+    return rows
 
 
 def timed_run(command: list[str], out: Path, repeat: int) -> Timed:
@@ -99,20 +136,25 @@ def main() -> None:
     args = parser.parse_args()
     archive = Path(ensure_built(REPO / "ssp" / f"{args.scenario}.ssp"))
     work = Path(tempfile.mkdtemp(prefix="bench_engines_"))
-    configured = configurations(archive, args.stop_time)
+    engines = []
+    for e in ENGINES:
+        reason = e.missing()
+        if reason is None:
+            engines.append(e)
+        else:
+            print(f"skipped {e.title}: {reason}", file=sys.stderr)
+    configured = configurations(archive, args.stop_time, tuple(engines))
     runs = {label: timed_run(command, work / label, args.repeat)
-            for label, (command, _) in configured.items()}
-    own_clock = {"libcosim": "ours-jacobi-ns", "ecos": "ours-jacobi-acc",
-                 "ours-jacobi-ns": "ours-jacobi-ns", "ours-jacobi-acc": "ours-jacobi-acc",
-                 "ours-jacobi": "ours-jacobi", "ours-gs": None}
+            for label, (command, _, _) in configured.items()}
     reference = runs["ours-jacobi"]
     print("| engine | scenario | horizon [s] | max abs diff vs our Jacobi | max abs diff vs our "
           "Jacobi, engine's clock | wall time [s] | process [s] | ratio to our Jacobi |")
     print("|---|---|---|---|---|---|---|---|")
     for label, run in runs.items():
-        same_clock = "" if own_clock[label] is None else \
-            f"{max_abs_difference(run.results, runs[own_clock[label]].results):.3g}"
-        print(f"| {configured[label][1]} | {args.scenario} | {args.stop_time:g} | "
+        _, title, same = configured[label]
+        same_clock = "" if same is None else \
+            f"{max_abs_difference(run.results, runs[same].results):.3g}"
+        print(f"| {title} | {args.scenario} | {args.stop_time:g} | "
               f"{max_abs_difference(run.results, reference.results):.3g} | {same_clock} | "
               f"{run.run_s:.2f} | {run.process_s:.2f} | {run.run_s / reference.run_s:.2f} |")
 
