@@ -95,12 +95,17 @@ def accumulated_stop(start_time: float, step_size: float, steps: int) -> float:
     return time
 
 
-def error_lines(log: Path) -> list[str]:
-    """The ``error:`` lines of an OMSimulator log file."""
+def error_lines(text: str) -> list[str]:
+    """The ``error:`` lines of OMSimulator's log or output (a log file's lines start with the
+    date and `` | ``), without the date."""
+    lines = (line.split(" | ", 1)[-1].strip() for line in text.splitlines())
+    return [line for line in lines if line.startswith("error:")]
+
+
+def _logged_errors(log: Path) -> list[str]:
     if not log.is_file():
-        return []
-    lines = log.read_text(encoding="utf-8", errors="replace").splitlines()
-    return [line.strip() for line in lines if line.lstrip().startswith("error:")]
+        raise EngineError(f"OMSimulator wrote no log to {log}")
+    return error_lines(log.read_text(encoding="utf-8", errors="replace"))
 
 
 def read_result(path: Path, names: list[str]) -> tuple[np.ndarray, np.ndarray]:
@@ -149,13 +154,13 @@ def run(plan: RunPlan) -> EngineRun:
             model.initialize()
             model.stepUntil(stop)
         except Exception as exc:  # the API raises RuntimeError, KeyError, lxml's errors, ...
-            errors = error_lines(log)
+            errors = _logged_errors(log)
             raise EngineError(f"{exc}{': ' + errors[0] if errors else ''}") from None
         wall_time = elapsed()
         parameters = {f"{s.component}.{s.variable.name}": model.getValue(
             CRef(plan.system_name, s.component, s.variable.name)) for s in plan.start_values}
         model.terminate()  # writes the result file; no delete: FMU libraries stay loaded
-        errors = error_lines(log)
+        errors = _logged_errors(log)
         if errors:
             raise EngineError(errors[0])
         names = [f"{plan.system_name}.{s.component}.{s.variable.name}" for s in plan.outputs]

@@ -19,7 +19,9 @@ far above it (d_bar 0.1 -> 0.1001 moves every flight metric by 1e-6 of itself or
 from __future__ import annotations
 
 import os
+import re
 import subprocess
+import zipfile
 
 import numpy as np
 import pytest
@@ -29,7 +31,7 @@ from orchestration.engines.engine_cli import EngineError
 from orchestration.engines.oms_run import accumulated_stop, error_lines, find_installation, read_result
 from orchestration.results import Results
 from reentry.scenarios import SYSTEM
-from tests.interop.interop_support import Run, engine_command, master_command, run_all
+from tests.interop.interop_support import REPO, Run, engine_command, master_command, run_all
 
 HORIZON = 12.0  # s: 2400 steps, the fault onset at 10 s and 2 s of faulty flight
 TOLERANCE = 1e-9
@@ -95,14 +97,15 @@ def test_command_line_runs_the_unchanged_archive_with_no_error(fault_archive, tm
     if INSTALLATION.command is None:
         pytest.skip("OMSimulator's command line is not installed here")
     stop = accumulated_stop(0.0, 0.005, round(HORIZON / 0.005))
-    log, result = tmp_path / "oms.log", tmp_path / "result.mat"
+    result = tmp_path / "result.mat"
     done = subprocess.run(
         [str(INSTALLATION.command), str(fault_archive), f"--stopTime={stop!r}",
-         f"--resultFile={result}", f"--logFile={log}", f"--tempDir={tmp_path}"],
+         f"--resultFile={result}", f"--tempDir={tmp_path}"],
         cwd=tmp_path, env=host_environment(os.environ), capture_output=True, text=True,
         timeout=900)  # fmt: skip
-    printed = (done.stdout + done.stderr).splitlines()
-    assert error_lines(log) == [] and not [line for line in printed if "error" in line.lower()]
+    printed = done.stdout + done.stderr  # its --logFile flag has no effect: the log is printed
+    assert "info:" in printed and error_lines(printed) == []
+    assert not [line for line in printed.splitlines() if line.startswith("warning:")]
     assert done.returncode in (0, -11, -6), done.stderr[-2000:]  # -11, -6: the exit crash
     master = run_all({"master": master_command(fault_archive, tmp_path / "master", HORIZON,
                                                "accumulate")}, {"master": tmp_path / "master"})
@@ -110,3 +113,24 @@ def test_command_line_runs_the_unchanged_archive_with_no_error(fault_archive, tm
     names = [f"fault.{SYSTEM[0]}.{n}" for n in ours.names]  # model (the SSD's name), system
     time, values = read_result(result, names)
     assert_agrees(Results(ours.names, ours.types, time, values), ours)
+
+
+def test_a_parameter_an_fmu_rejects_is_one_line_naming_it(fault_archive, tmp_path):
+    """vehicle.mass = 0 lies in the declared range (so our reader passes it) but the FMU rejects
+    it on entering Initialization Mode; OMSimulator passes the FMU's error on and fails."""
+    archive = tmp_path / "zero-mass.ssp"
+    with zipfile.ZipFile(fault_archive) as source, zipfile.ZipFile(archive, "w") as target:
+        for member in source.namelist():
+            data = source.read(member)
+            if member == "vehicle.ssv":
+                data, count = re.subn(rb'(name="mass"[^>]*>\s*<ssv:Real value=")[^"]*', rb"\g<1>0.0",
+                                      data)
+                assert count == 1
+            target.writestr(member, data)
+    done = subprocess.run(engine_command("oms", archive, tmp_path / "out", 0.1),
+                          cwd=REPO, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 1
+    [line] = done.stderr.strip().splitlines()
+    assert line.startswith("error: oms: ")
+    assert "HvVehicle 'vehicle': rejected parameter mass = 0.0: must be positive" in line
+    assert not (tmp_path / "out").exists()
