@@ -31,7 +31,16 @@ from orchestration.engines.engine_cli import EngineError
 from orchestration.engines.oms_run import accumulated_stop, error_lines, find_installation, read_result
 from orchestration.results import Results
 from reentry.scenarios import SYSTEM
-from tests.interop.interop_support import REPO, Run, engine_command, master_command, run_all
+from tests.interop.interop_support import (
+    PROBE_STEP,
+    REPO,
+    Run,
+    engine_command,
+    master_command,
+    run_all,
+)
+from tests.interop.test_engine_probe import COMPONENT_BOUND, SYSTEM_BOUND
+from tests.interop.test_master_clock import exact_clock
 
 HORIZON = 12.0  # s: 2400 steps, the fault onset at 10 s and 2 s of faulty flight
 TOLERANCE = 1e-9
@@ -134,3 +143,25 @@ def test_a_parameter_an_fmu_rejects_is_one_line_naming_it(fault_archive, tmp_pat
     assert line.startswith("error: oms: ")
     assert "HvVehicle 'vehicle': rejected parameter mass = 0.0: must be positive" in line
     assert not (tmp_path / "out").exists()
+
+
+def test_at_the_fmi_boundary_it_steps_by_the_difference_and_applies_every_binding(
+    probe_archive, tmp_path
+):
+    """The probe FMU (tests/interop/test_engine_probe.py) under OMSimulator: t_k+1 = t_k + h,
+    doStep by t_k+1 - t_k (not h), no stop time announced, the first step's input the output
+    after exitInitializationMode; and, unlike libcosim and Ecos, the system-level binding
+    applied as well as the components'."""
+    out = tmp_path / "oms"
+    run = run_all({"oms": engine_command("oms", probe_archive, out, None)}, {"oms": out})["oms"]
+    results = run.results
+    times, _ = exact_clock("accumulate", 0.0, PROBE_STEP, 30)
+    assert results.time.tolist() == times
+    for component in ("a", "b"):
+        assert results.column(f"{component}.t_comm")[1:].tolist() == times[:-1]
+        assert results.column(f"{component}.h_comm")[1:].tolist() == np.diff(times).tolist()
+        assert np.all(results.column(f"{component}.stop_time") == -1.0)
+    assert set(np.diff(times).tolist()) != {PROBE_STEP}  # the difference is not always h
+    assert results.column("b.u_seen")[1] == COMPONENT_BOUND["a.y0"]
+    assert run.summary["parameters_read_back"] == {**COMPONENT_BOUND, **SYSTEM_BOUND}
+    assert results.column("a.steps")[0] == SYSTEM_BOUND["a.n0"]
