@@ -134,45 +134,51 @@ def read_result(path: Path, names: list[str]) -> tuple[np.ndarray, np.ndarray]:
 def run(plan: RunPlan) -> EngineRun:
     """Run ``plan`` under OMSimulator's Python API; EngineError with its error lines on failure."""
     _load_package(find_installation())
+    with tempfile.TemporaryDirectory(prefix="oms-run-") as scratch:
+        try:
+            tempfile.tempdir = scratch  # the API's own temporary folders (mkdtemp) go there too
+            return _run_in(plan, Path(scratch))
+        finally:
+            tempfile.tempdir = None
+
+
+def _run_in(plan: RunPlan, work: Path) -> EngineRun:
+    """:func:`run` with every file in ``work``: the extracted archive, the log, the result."""
     # OMSimulator is optional (built from source, not on PyPI): imported only when it runs
     from OMSimulator import SSP, CRef
     from OMSimulator.capi import Capi
 
-    with tempfile.TemporaryDirectory(prefix="oms-run-") as scratch:
-        work = Path(scratch)
-        tempfile.tempdir = scratch  # the API's own temporary folders (mkdtemp) go there too
-        log, result = work / "oms.log", work / "result.mat"
-        Capi.setLogFile(str(log))
-        stop = accumulated_stop(plan.start_time, plan.step_size, plan.steps)
-        elapsed = stopwatch()
-        try:
-            model = SSP(str(plan.ssp_path), temp_dir=str(work / "ssp")).instantiate()
-            model.setResultFile(str(result))
-            model.setFixedStepSize(plan.step_size)
-            model.setStartTime(plan.start_time)
-            model.setStopTime(stop)
-            model.initialize()
-            model.stepUntil(stop)
-        except Exception as exc:  # the API raises RuntimeError, KeyError, lxml's errors, ...
-            errors = _logged_errors(log)
-            raise EngineError(f"{exc}{': ' + errors[0] if errors else ''}") from None
-        wall_time = elapsed()
-        parameters = {f"{s.component}.{s.variable.name}": model.getValue(
-            CRef(plan.system_name, s.component, s.variable.name)) for s in plan.start_values}
-        model.terminate()  # writes the result file; no delete: FMU libraries stay loaded
+    log, result = work / "oms.log", work / "result.mat"
+    Capi.setLogFile(str(log))
+    stop = accumulated_stop(plan.start_time, plan.step_size, plan.steps)
+    elapsed = stopwatch()
+    try:
+        model = SSP(str(plan.ssp_path), temp_dir=str(work / "ssp")).instantiate()
+        model.setResultFile(str(result))
+        model.setFixedStepSize(plan.step_size)
+        model.setStartTime(plan.start_time)
+        model.setStopTime(stop)
+        model.initialize()
+        model.stepUntil(stop)
+    except Exception as exc:  # the API raises RuntimeError, KeyError, lxml's errors, ...
         errors = _logged_errors(log)
-        if errors:
-            raise EngineError(errors[0])
-        names = [f"{plan.system_name}.{s.component}.{s.variable.name}" for s in plan.outputs]
-        time, values = read_result(result, names)
+        raise EngineError(f"{exc}{': ' + errors[0] if errors else ''}") from None
+    wall_time = elapsed()
+    parameters = {f"{s.component}.{s.variable.name}": model.getValue(
+        CRef(plan.system_name, s.component, s.variable.name)) for s in plan.start_values}
+    model.terminate()  # writes the result file; no delete: FMU libraries stay loaded
+    errors = _logged_errors(log)
+    if errors:
+        raise EngineError(errors[0])
+    names = [f"{plan.system_name}.{s.component}.{s.variable.name}" for s in plan.outputs]
+    time, values = read_result(result, names)
     if time.size != plan.steps + 1:
         raise EngineError(f"the run ended at t = {time[-1]!r} s after {time.size - 1} of "
                           f"{plan.steps} steps (an FMU discarded a step)")
-    version = Capi.getVersion()
     return EngineRun(time, values, wall_time, parameters,
-                     {"engine": "OMSimulator", "version": version, "clock": "accumulate",
-                      "algorithm": "oms-ma fixed-step (Jacobi)", "importer": "Python API",
-                      "step_size_set": plan.step_size})
+                     {"engine": "OMSimulator", "version": Capi.getVersion(),
+                      "clock": "accumulate", "algorithm": "oms-ma fixed-step (Jacobi)",
+                      "importer": "Python API", "step_size_set": plan.step_size})
 
 
 if __name__ == "__main__":
