@@ -14,6 +14,7 @@ from collections.abc import Mapping
 from hvfmu.actuators import ActuatorBank, ActuatorParams
 from hvfmu.aero.database import AeroDatabase
 from hvfmu.control.controller import AttitudeController, ControllerParams
+from hvfmu.control.laws import law_coded
 from hvfmu.control.nominal_model import NominalModel
 from hvfmu.dynamics.vehicle import Vehicle, VehicleParams
 
@@ -43,6 +44,8 @@ def harness_components(parameters: Mapping[str, object], database: AeroDatabase
     nominal = {k.removeprefix(NOMINAL_PREFIX): v for k, v in controller.items()
                if k.startswith(NOMINAL_PREFIX)}
     controller = {k: v for k, v in controller.items() if not k.startswith(NOMINAL_PREFIX)}
+    if "law" in controller:  # the FMU's law is the law's code
+        controller["law"] = law_coded(controller["law"]).name
     controller["nominal"] = NominalModel(**_fields(NominalModel, nominal))
     return (
         Vehicle(VehicleParams(**_fields(VehicleParams, by_component["vehicle"])), database),
