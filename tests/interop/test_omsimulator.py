@@ -29,8 +29,9 @@ import pytest
 from fmus.c_host.launch import host_environment
 from orchestration.engines.engine_cli import EngineError
 from orchestration.engines.oms_run import accumulated_stop, error_lines, find_installation, read_result
+from orchestration.master import step_count
 from orchestration.results import Results
-from reentry.scenarios import SYSTEM
+from reentry.scenarios import SYSTEM, stop_time
 from tests.interop.interop_support import (
     PROBE_STEP,
     REPO,
@@ -97,7 +98,9 @@ def test_python_api_flies_the_whole_reentry_as_our_jacobi_master(fault_archive, 
     assert_agrees(runs["engine"].results, runs["master"].results)
 
 
-def test_command_line_runs_the_unchanged_archive_with_no_error(fault_archive, tmp_path):
+@pytest.mark.parametrize("horizon", [HORIZON, pytest.param(None, marks=pytest.mark.slow)],
+                         ids=["12s", "whole-reentry"])
+def test_command_line_runs_the_unchanged_archive_with_no_error(fault_archive, tmp_path, horizon):
     """``OMSimulator fault.ssp`` takes the step from the archive's OMSimulator annotation and
     the FMUs' interpreter from the environment (docs/interop_import.md). Its stop time is the
     accumulated t_N (it ignores the SSD's stopTime; a stop between two of its points would cut
@@ -105,19 +108,21 @@ def test_command_line_runs_the_unchanged_archive_with_no_error(fault_archive, tm
     interpreter's finalization after the results are written (docs/interop_import.md)."""
     if INSTALLATION.command is None:
         pytest.skip("OMSimulator's command line is not installed here")
-    stop = accumulated_stop(0.0, 0.005, round(HORIZON / 0.005))
+    steps = step_count(0.0, stop_time() if horizon is None else horizon, 0.005)
+    stop = accumulated_stop(0.0, 0.005, steps)
     result = tmp_path / "result.mat"
     done = subprocess.run(
         [str(INSTALLATION.command), str(fault_archive), f"--stopTime={stop!r}",
          f"--resultFile={result}", f"--tempDir={tmp_path}"],
         cwd=tmp_path, env=host_environment(os.environ), capture_output=True, text=True,
-        timeout=900)  # fmt: skip
+        timeout=1800)  # fmt: skip
     printed = done.stdout + done.stderr  # its --logFile flag has no effect: the log is printed
     assert "info:" in printed and error_lines(printed) == []
     assert not [line for line in printed.splitlines() if line.startswith("warning:")]
     assert done.returncode in (0, -11, -6), done.stderr[-2000:]  # -11, -6: the exit crash
-    master = run_all({"master": master_command(fault_archive, tmp_path / "master", HORIZON,
-                                               "accumulate")}, {"master": tmp_path / "master"})
+    master = run_all({"master": master_command(fault_archive, tmp_path / "master", horizon,
+                                               "accumulate")}, {"master": tmp_path / "master"},
+                     timeout=900)
     ours = master["master"].results
     names = [f"fault.{SYSTEM[0]}.{n}" for n in ours.names]  # model (the SSD's name), system
     time, values = read_result(result, names)
