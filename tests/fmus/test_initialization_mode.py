@@ -177,7 +177,7 @@ def test_an_invalid_parameter_in_initialization_mode_shows_at_once_and_a_valid_o
     assert all(math.isnan(v) for v in fmu.read_outputs())  # rebuilt, and rejected
     [rejection] = fmu.messages
     assert f"{case.model} 'init': rejected parameter {next(iter(case.invalid))} = " in rejection
-    valid = {name: read_model_description_start(fmu, name) for name in case.invalid}
+    valid = {name: declared_start(fmu, name) for name in case.invalid}
     fmu.set(valid)
     assert fmu.read_outputs() == case.expected({}, database)
     fmu.fmu.exitInitializationMode()
@@ -185,7 +185,7 @@ def test_an_invalid_parameter_in_initialization_mode_shows_at_once_and_a_valid_o
     assert len(fmu.messages) == 1
 
 
-def read_model_description_start(fmu: LowLevel, name: str) -> object:
+def declared_start(fmu: LowLevel, name: str) -> object:
     """The start value of ``name`` as the model description declares it, typed."""
     variable = fmu.variables[name]
     cast = {"Real": float, "Float64": float, "Integer": int, "Int32": int}[variable.type]
