@@ -34,6 +34,7 @@ import tomllib
 import uuid
 import zipfile
 from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pythonfmu
@@ -41,14 +42,16 @@ import pythonfmu3
 from lxml import etree
 
 from fmus import model_description, model_description_fmi3
+from fmus.compiled import compiled_members, compiler_stamp
 from fmus.models import all_sources
 from fmus.staging import ROOT, RUNTIMES, FmuSource, resources
+from hvfmu.compiled.library import CompileError, find_compiler
 
 DIST = Path(__file__).resolve().parent / "dist"
 """Where the FMUs are written (git-ignored)."""
 
 _TOOLS = {"2.0": ("PythonFMU", pythonfmu.__version__), "3.0": ("PythonFMU3", pythonfmu3.__version__)}
-_BUILD_CODE = {"2.0": ("build.py", "model_description.py", "staging.py"),
+_BUILD_CODE = {"2.0": ("build.py", "compiled.py", "model_description.py", "staging.py"),
                "3.0": ("build.py", "model_description.py", "model_description_fmi3.py",
                        "staging.py")}  # fmt: skip
 _DESCRIBERS = {"2.0": "fmus.model_description", "3.0": "fmus.model_description_fmi3"}
@@ -85,14 +88,17 @@ def _binaries(source: FmuSource) -> dict[str, bytes]:
     return members
 
 
-def _inputs(source: FmuSource) -> tuple[dict[str, bytes], str]:
-    """Every member but modelDescription.xml, and the GUID: a hash of the members, the build's
-    own code, the tool versions and the project version."""
+def _inputs(source: FmuSource, compiler: str) -> tuple[dict[str, bytes], str]:
+    """Every member but modelDescription.xml and the compiled functions, and the GUID: a hash
+    of the members, the build's own code, the tool versions, the project version and, for an
+    FMU with compiled functions, the ``compiler`` stamp (:func:`fmus.compiled.compiler_stamp`)."""
     members = {f"resources/{name}": data for name, data in resources(source).items()}
     members.update(_binaries(source))
     digest = hashlib.sha256()
     stamp = [source.model_identifier, project_version(), _TOOLS[source.fmi_version][1],
              ".".join(map(str, etree.LXML_VERSION))]  # fmt: skip
+    if source.compiled is not None:
+        stamp.append(compiler)
     for name in _BUILD_CODE[source.fmi_version]:
         stamp.append(hashlib.sha256((Path(__file__).parent / name).read_bytes()).hexdigest())
     for name in sorted(members):
@@ -168,6 +174,8 @@ def build(
     if unknown:
         raise BuildError(f"unknown FMU(s): {', '.join(sorted(unknown))}")
     dist = Path(dist)
+    compiler = find_compiler()
+    stamp = compiler_stamp(compiler)
     paths, stale = {}, {}
     for source in sources:
         if source.model_identifier not in wanted:
@@ -177,12 +185,25 @@ def build(
                 raise BuildError(f"{source.model_identifier} needs {data} (resource {resource})")
         path = dist / f"{source.model_identifier}.fmu"
         paths[source.model_identifier] = path
-        members, guid = _inputs(source)
+        members, guid = _inputs(source, stamp)
         if force or _guid_of(path) != guid:
             stale[source.model_identifier] = (source, members, guid)
     if not stale:
         return paths
     started = time.perf_counter()
+    uncompiled = [name for name, (source, _, _) in stale.items() if source.compiled is not None]
+    if compiler is not None:
+        with ThreadPoolExecutor() as pool:  # the compilers run side by side
+            futures = {name: pool.submit(compiled_members, stale[name][0], compiler)
+                       for name in uncompiled}
+            for name, future in futures.items():
+                try:
+                    stale[name][1].update(future.result())
+                except CompileError as exc:
+                    raise BuildError(f"{name}: {exc}") from None
+    elif uncompiled:
+        log(f"fmus.build: no C compiler found (cc, gcc, clang or $CC): {', '.join(uncompiled)} "
+            "evaluate their functions with CasADi, without compiling them")
     with tempfile.TemporaryDirectory(prefix="fmus_build_") as scratch:
         staged = {}
         for name, (source, members, _) in stale.items():

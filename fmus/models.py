@@ -17,17 +17,20 @@ from fmus.reference.variables import TABLE as REFERENCE
 from fmus.runtime.resources import AERO_DATABASE, REFERENCE_TRAJECTORY
 from fmus.staging import FmuSource
 from fmus.vehicle.variables import TABLE as VEHICLE
+from hvfmu.control.controller import compiled_functions as controller_functions
+from hvfmu.dynamics.vehicle import compiled_functions as vehicle_functions
 
 DATA = Path(__file__).resolve().parent.parent / "hvfmu" / "data"
 """hvfmu's packaged data (the aerodynamic database, the reference trajectory)."""
 
 SOURCES = (
-    FmuSource(VEHICLE, "vehicle.hv_vehicle_slave", ((AERO_DATABASE, DATA / "aero_database.json"),)),
+    FmuSource(VEHICLE, "vehicle.hv_vehicle_slave", ((AERO_DATABASE, DATA / "aero_database.json"),),
+              compiled=vehicle_functions),
     FmuSource(ACTUATOR, "actuator.hv_actuator_slave"),
     FmuSource(REFERENCE, "reference.hv_reference_slave",
               ((REFERENCE_TRAJECTORY, DATA / "reference_trajectory.csv"),)),
     FmuSource(CONTROLLER, "controller.hv_controller_slave",
-              ((AERO_DATABASE, DATA / "aero_database.json"),)),
+              ((AERO_DATABASE, DATA / "aero_database.json"),), compiled=controller_functions),
 )  # fmt: skip
 """The FMI 2.0 FMUs (pythonfmu)."""
 

@@ -15,13 +15,16 @@ from __future__ import annotations
 
 import ast
 import re
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+import casadi as ca
 import pythonfmu
 import pythonfmu3
 
 from fmus.runtime.variables import VariableTable
+from hvfmu.aero.database import AeroDatabase
 
 ROOT = Path(__file__).resolve().parent.parent
 """The folder holding the ``hvfmu`` and ``fmus`` packages."""
@@ -44,13 +47,15 @@ class StagingError(Exception):
 class FmuSource:
     """Where an FMU comes from: its variable table, its slave module (dotted, below ``fmus``:
     ``vehicle.hv_vehicle_slave``; the last part is the module name inside the FMU, unique across
-    FMUs), its data files (resource file name -> file in the repository) and its FMI version
-    ("2.0": pythonfmu, "3.0": pythonfmu3)."""
+    FMUs), its data files (resource file name -> file in the repository), its FMI version
+    ("2.0": pythonfmu, "3.0": pythonfmu3) and the CasADi functions it carries compiled (built
+    from its aerodynamic database; :mod:`fmus.compiled`)."""
 
     table: VariableTable
     slave_module: str
     data: tuple[tuple[str, Path], ...] = ()
     fmi_version: str = "2.0"
+    compiled: Callable[[AeroDatabase], Sequence[ca.Function]] | None = None
 
     @property
     def model_identifier(self) -> str:

@@ -1,9 +1,11 @@
 """HvController: the pythonfmu slave of :class:`hvfmu.control.controller.AttitudeController`.
 
 Variables: :mod:`fmus.controller.variables`. The nominal model's aerodynamic database is the FMU's
-resource ``aero_database.json``. A doStep from t_k runs one controller sample on the inputs set
-for t_k (measurements at t_k, reference at t_k+1 in the default Gauss-Seidel order); the commands
-are the outputs at t_k+1. Before the first step the outputs are 0.
+resource ``aero_database.json``; the law's function is the FMU's compiled one when it carries it
+(:mod:`fmus.runtime.compiled`), else CasADi's evaluation of the same expression. A doStep from
+t_k runs one controller sample on the inputs set for t_k (measurements at t_k, reference at t_k+1
+in the default Gauss-Seidel order); the commands are the outputs at t_k+1. Before the first step
+the outputs are 0.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from pythonfmu import Fmi2Slave
 
 from fmus.controller.variables import TABLE
 from fmus.runtime.aero import aero_database
+from fmus.runtime.compiled import compiled_functions
 from fmus.runtime.component_io import ComponentIO
 from fmus.runtime.slave import DelegatingSlave
 from hvfmu.control.controller import MEASUREMENT_NAMES, AttitudeController, ControllerParams
@@ -45,7 +48,7 @@ class HvController(DelegatingSlave, Fmi2Slave):
             raise exc.renamed(_NOMINAL) from None
         params = ControllerParams(**law, nominal=model)
         database = aero_database(self.resources)
-        self.controller = AttitudeController(params, database)
+        self.controller = AttitudeController(params, database, compiled_functions(self.resources))
         return self.controller.outputs.tolist()
 
     def _advance(self, time: float, dt: float, inputs: list[float]) -> list[float]:

@@ -6,3 +6,10 @@ AERO_DATABASE = "aero_database.json"
 
 REFERENCE_TRAJECTORY = "reference_trajectory.csv"
 """The default reference trajectory table (HvReference's ``trajectory`` parameter)."""
+
+COMPILED_LIBRARY = "compiled_functions.so"
+"""The shared library of the FMU's CasADi functions compiled to C (HvVehicle, HvController;
+absent when the build found no C compiler)."""
+
+COMPILED_MANIFEST = "compiled_functions.json"
+"""What the library holds: its functions, its platform, the hash of the data it was built from."""

@@ -1,7 +1,8 @@
 """HvVehicle: the pythonfmu slave of :class:`hvfmu.dynamics.vehicle.Vehicle`.
 
 Variables: :mod:`fmus.vehicle.variables`. The aerodynamic database is the FMU's resource
-``aero_database.json``.
+``aero_database.json``; the step and rate functions are the FMU's compiled ones when it carries
+them (:mod:`fmus.runtime.compiled`), else CasADi's evaluation of the same expressions.
 """
 
 from __future__ import annotations
@@ -9,6 +10,7 @@ from __future__ import annotations
 from pythonfmu import Fmi2Slave
 
 from fmus.runtime.aero import aero_database
+from fmus.runtime.compiled import compiled_functions
 from fmus.runtime.component_io import ComponentIO
 from fmus.runtime.slave import DelegatingSlave
 from fmus.vehicle.variables import TABLE
@@ -30,7 +32,8 @@ class HvVehicle(DelegatingSlave, Fmi2Slave):
 
     def _create(self, parameters: dict) -> list[float]:
         database = aero_database(self.resources)
-        self.vehicle = Vehicle(VehicleParams(**parameters), database)
+        self.vehicle = Vehicle(VehicleParams(**parameters), database,
+                               compiled_functions(self.resources))
         return self.vehicle.outputs.tolist()
 
     def _advance(self, time: float, dt: float, fins: list[float]) -> list[float]:

@@ -25,7 +25,8 @@ t_k.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import re
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cache
 
@@ -33,9 +34,14 @@ import casadi as ca
 import numpy as np
 
 from hvfmu.aero.database import AeroDatabase
-from hvfmu.control.filters import butterworth_coefficients, filter_update, steady_states
+from hvfmu.control.filters import (
+    LowPassCoefficients,
+    butterworth_coefficients,
+    filter_update,
+    steady_states,
+)
 from hvfmu.control.laws import LawSignals, law_named, law_names, measured_error_acceleration
-from hvfmu.control.nominal_model import NominalModel
+from hvfmu.control.nominal_model import NominalModel, NominalTerms
 from hvfmu.control.twisting import TwistingGains, attitude_errors, twisting_term
 from hvfmu.parameters import NON_NEGATIVE, POSITIVE, check_fields, ranged, require
 
@@ -129,8 +135,36 @@ class ControllerParams:
         return TwistingGains(self.k1, self.k2, self.k3, self.k4)
 
 
-def controller_function(database: AeroDatabase, params: ControllerParams) -> ca.Function:
-    """``(measurements [17], reference [9], memory [27]) -> (outputs [8], memory_next [27])``.
+_INERTIA = tuple(f"I{row}{col}" for row in "xyz" for col in "xyz")
+SETTINGS = ("k1", "k2", "k3", "k4", "varpi", "filter_on", "b0", "b1", "b2", "a1", "a2",
+            "S_ref", "L_ref", "cg_offset", *_INERTIA, *(f"{name}_inv" for name in _INERTIA))
+"""The numeric settings a law's function takes (:func:`settings_vector`): gains k1..k4, varpi,
+the filter switch (1 on, 0 off) and its coefficients (:mod:`hvfmu.control.filters`), the
+nominal S_ref [m^2], L_ref [m], cg_offset [m], inertia tensor [kg m^2] and its inverse, both
+row by row."""
+
+
+def settings_vector(params: ControllerParams) -> np.ndarray:
+    """``params`` in :data:`SETTINGS` order (the Butterworth coefficients from lpf_cutoff and dt;
+    zeros when the filter is off)."""
+    filtered = params.lpf_cutoff > 0
+    coefficients = (butterworth_coefficients(params.lpf_cutoff, params.dt) if filtered
+                    else (0.0,) * 5)  # fmt: skip
+    nominal = params.nominal.terms()
+    return np.concatenate([
+        [*params.gains, params.varpi, float(filtered), *coefficients,
+         nominal.S_ref, nominal.L_ref, nominal.cg_offset],
+        np.array(nominal.inertia).ravel(), np.array(nominal.inertia_inv).ravel()])
+
+
+def function_name(law: str) -> str:
+    """The name of ``law``'s CasADi function (a C identifier: also its compiled symbol)."""
+    return "attitude_controller_" + re.sub(r"\W", "_", law)
+
+
+def law_function(database: AeroDatabase, law: str) -> ca.Function:
+    """``(measurements [17], reference [9], memory [27], settings [32]) -> (outputs [8],
+    memory_next [27])`` of a registered law, its numbers inputs (:data:`SETTINGS`).
 
     outputs: fin commands delta_cmd_1..4 [rad], e_alpha, e_beta, e_sigma [rad], residual_norm
     [rad/s^2]. memory: filter states, the last u_tw, the last Y_ddot_c and a started flag (zero at
@@ -139,31 +173,38 @@ def controller_function(database: AeroDatabase, params: ControllerParams) -> ca.
     meas = ca.SX.sym("measurements", len(MEASUREMENT_NAMES))
     ref = ca.SX.sym("reference", len(REFERENCE_NAMES))
     memory = ca.SX.sym("memory", _MEMORY)
+    settings = ca.SX.sym("settings", len(SETTINGS))
+    value = dict(zip(SETTINGS, ca.vertsplit(settings), strict=True))
     n = _CHANNELS
     z1, z2 = memory[0:n], memory[n : 2 * n]
     u_tw_prev, accel_c_prev = memory[2 * n : 2 * n + 3], memory[2 * n + 3 : 2 * n + 6]
     started = memory[2 * n + 6]
 
     raw = meas[_FILTERED]
-    if params.lpf_cutoff > 0:
-        coefficients = butterworth_coefficients(params.lpf_cutoff, params.dt)
-        rest1, rest2 = steady_states(coefficients, raw)
-        z1 = started * z1 + (1 - started) * rest1
-        z2 = started * z2 + (1 - started) * rest2
-        sensed, z1_next, z2_next = filter_update(coefficients, z1, z2, raw)
-    else:
-        sensed, z1_next, z2_next = raw, ca.SX.zeros(_CHANNELS), ca.SX.zeros(_CHANNELS)
+    filtered = value["filter_on"] > 0
+    coefficients = LowPassCoefficients(*(value[name] for name in ("b0", "b1", "b2", "a1", "a2")))
+    rest1, rest2 = steady_states(coefficients, raw)
+    z1 = started * z1 + (1 - started) * rest1
+    z2 = started * z2 + (1 - started) * rest2
+    smooth, z1_next, z2_next = filter_update(coefficients, z1, z2, raw)
+    sensed = ca.if_else(filtered, smooth, raw)
+    z1_next, z2_next = ca.if_else(filtered, z1_next, 0), ca.if_else(filtered, z2_next, 0)
     body_rate, body_accel, fins = sensed[_BODY_RATE], sensed[_BODY_ACCEL], sensed[_FINS]
 
     attitude = meas[_ATTITUDE]
     condition = ca.vertcat(*(meas[MEASURED[name]] for name in _CONDITION))
     e_y, e_omega = attitude_errors(attitude, body_rate, ref[_COMMAND], ref[_COMMAND_RATE])
-    u_tw = twisting_term(e_y, e_omega, params.gains, params.varpi)
+    gains = TwistingGains(*(value[name] for name in ("k1", "k2", "k3", "k4")))
+    u_tw = twisting_term(e_y, e_omega, gains, value["varpi"])
     accel_c = ref[_COMMAND_ACCEL]
 
-    signals = LawSignals(database, params.nominal, condition, body_rate, body_accel, fins,
-                         accel_c, u_tw)
-    command, model = law_named(params.law).command(signals)
+    def matrix(names: Sequence[str]) -> ca.SX:
+        return ca.reshape(ca.vertcat(*(value[name] for name in names)), 3, 3).T
+
+    nominal = NominalTerms(matrix(_INERTIA), matrix([f"{name}_inv" for name in _INERTIA]),
+                           value["S_ref"], value["L_ref"], value["cg_offset"])
+    signals = LawSignals(database, nominal, condition, body_rate, body_accel, fins, accel_c, u_tw)
+    command, model = law_named(law).command(signals)
 
     e_omega_dot = measured_error_acceleration(
         attitude, model.kinematics, body_rate, body_accel, accel_c_prev
@@ -172,15 +213,20 @@ def controller_function(database: AeroDatabase, params: ControllerParams) -> ca.
     outputs = ca.vertcat(command, e_y, residual_norm)
     memory_next = ca.vertcat(z1_next, z2_next, u_tw, accel_c, 1)
     function = ca.Function(
-        "attitude_controller", [meas, ref, memory], [outputs, memory_next],
-        ["measurements", "reference", "memory"], ["outputs", "memory_next"],
+        function_name(law), [meas, ref, memory, settings], [outputs, memory_next],
+        ["measurements", "reference", "memory", "settings"], ["outputs", "memory_next"],
     )  # fmt: skip
     return function.expand()
 
 
 @cache
-def _compiled(database: AeroDatabase, params: ControllerParams) -> ca.Function:
-    return controller_function(database, params)
+def _law_function(database: AeroDatabase, law: str) -> ca.Function:
+    return law_function(database, law)
+
+
+def compiled_functions(database: AeroDatabase) -> tuple[ca.Function, ...]:
+    """What a compiled controller holds: every registered law's function."""
+    return tuple(_law_function(database, law) for law in law_names())
 
 
 class AttitudeController:
@@ -189,15 +235,22 @@ class AttitudeController:
     ``step(measurements, reference)`` returns the fin commands delta_cmd_1..4 [rad]; afterwards
     ``e_alpha``, ``e_beta``, ``e_sigma`` [rad] (the errors the law saw) and ``residual_norm``
     [rad/s^2] hold the step's diagnostics. The nominal model uses ``database`` (default: the
-    packaged one), the controller's own copy, and ``params.nominal``.
+    packaged one), the controller's own copy, and ``params.nominal``. ``functions`` may hold
+    the law's function compiled from the same database (:func:`compiled_functions`, by
+    :func:`function_name`); without it the law's function is built and evaluated by CasADi.
     """
 
     def __init__(
-        self, params: ControllerParams | None = None, database: AeroDatabase | None = None
+        self,
+        params: ControllerParams | None = None,
+        database: AeroDatabase | None = None,
+        functions: Mapping[str, ca.Function] | None = None,
     ) -> None:
         self.params = params or ControllerParams()
         self.database = database or AeroDatabase.load()
-        function = _compiled(self.database, self.params)
+        name = function_name(self.params.law)
+        function = (functions or {}).get(name) or _law_function(self.database, self.params.law)
+        self._settings = settings_vector(self.params)
         self._measurements = np.zeros(len(MEASUREMENT_NAMES))
         self._reference = np.zeros(len(REFERENCE_NAMES))
         self._memory = np.zeros(_MEMORY)
@@ -205,7 +258,8 @@ class AttitudeController:
         self.outputs = np.zeros(8)
         """Last step: delta_cmd_1..4, e_alpha, e_beta, e_sigma [rad], residual_norm [rad/s^2]."""
         buffer, self._run = function.buffer()
-        for i, array in enumerate((self._measurements, self._reference, self._memory)):
+        for i, array in enumerate((self._measurements, self._reference, self._memory,
+                                   self._settings)):
             buffer.set_arg(i, memoryview(array))
         buffer.set_res(0, memoryview(self.outputs))
         buffer.set_res(1, memoryview(self._memory_next))

@@ -28,7 +28,7 @@ from typing import ClassVar
 import casadi as ca
 
 from hvfmu.aero.database import AeroDatabase
-from hvfmu.control.nominal_model import AttitudeModel, NominalModel, attitude_model
+from hvfmu.control.nominal_model import AttitudeModel, NominalModel, NominalTerms, attitude_model
 from hvfmu.control.twisting import TwistingGains
 from hvfmu.dynamics.kinematics import attitude_kinematics_matrix_rate
 
@@ -85,7 +85,7 @@ class LawSignals:
     attitude acceleration Y_ddot_c [rad/s^2] and the twisting term u_tw [rad/s^2]."""
 
     database: AeroDatabase
-    nominal: NominalModel
+    nominal: NominalModel | NominalTerms
     condition: Expression
     body_rate: Expression
     body_accel: Expression

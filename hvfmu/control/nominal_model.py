@@ -79,6 +79,26 @@ class NominalModel:
         )
 
 
+    def terms(self) -> NominalTerms:
+        """The numbers as the expressions use them (the inverse inertia computed once, here)."""
+        inertia = self.inertia()
+        return NominalTerms(ca.DM(inertia), ca.DM(np.linalg.inv(inertia)), self.S_ref,
+                            self.L_ref, self.cg_offset)
+
+
+@dataclass(frozen=True)
+class NominalTerms:
+    """The nominal model as :func:`attitude_model` uses it, as numbers or CasADi symbols (a
+    compiled controller takes them as inputs): inertia and its inverse (3 x 3) [kg m^2],
+    [1/(kg m^2)], S_ref [m^2], L_ref [m], cg_offset [m]."""
+
+    inertia: Expression
+    inertia_inv: Expression
+    S_ref: Expression
+    L_ref: Expression
+    cg_offset: Expression
+
+
 @dataclass(frozen=True)
 class AttitudeModel:
     """T (3 x 3) [1], A (3) [rad/s^2] and B (3 x 4) [rad/s^2/rad] of (15), as CasADi expressions."""
@@ -88,17 +108,17 @@ class AttitudeModel:
     control: ca.SX
 
 
-def coefficient_moment(model: NominalModel, qbar: ca.SX, coefficients: ca.SX) -> ca.SX:
+def coefficient_moment(model: NominalModel | NominalTerms, qbar: ca.SX, coefficients: ca.SX) -> ca.SX:
     """Moment about the CG [N m] of static coefficients [CX, CY, CZ, Cl, Cm, Cn] (or of their
     derivatives) at dynamic pressure qbar [Pa]: ``qbar S (L [Cl, Cm, Cn] + [x_cg, 0, 0] x
     [CX, CY, CZ])``."""
-    arm = ca.DM([model.cg_offset, 0, 0])
+    arm = ca.vertcat(model.cg_offset, 0, 0)
     return qbar * model.S_ref * (model.L_ref * coefficients[3:6] + ca.cross(arm, coefficients[0:3]))
 
 
 def attitude_model(
     database: AeroDatabase,
-    model: NominalModel,
+    model: NominalModel | NominalTerms,
     condition: ca.SX,
     body_rate: ca.SX,
     linearisation_fins: ca.SX,
@@ -106,6 +126,7 @@ def attitude_model(
     """T, A and B at a flight condition [mach, alpha [rad], beta [rad], qbar [Pa], V [m/s],
     h [m]] and body rate [rad/s]; B's fin Jacobian at ``linearisation_fins`` [rad] (zeros for
     NDI-TW, u0 for INDI-TW and INDI). The altitude enters through the skin friction."""
+    terms = model.terms() if isinstance(model, NominalModel) else model
     aero = database.interpolants()
     mach, alpha, beta, qbar, speed, altitude = (condition[i] for i in range(6))
     clamped = ca.vertcat(
@@ -114,12 +135,11 @@ def attitude_model(
     friction = aero.friction(ca.vertcat(clamped[0], _clamp(altitude, database.altitude),
                                         clamped[1], clamped[2]))
     t = attitude_kinematics_matrix(alpha, beta)
-    inertia = ca.DM(model.inertia())
-    inertia_inv = ca.DM(np.linalg.inv(model.inertia()))
+    inertia, inertia_inv = terms.inertia, terms.inertia_inv
 
-    damping = aero.damping(clamped[0:2]) * body_rate * model.L_ref / (2 * speed)
-    moment_zero = coefficient_moment(model, qbar, aero.base(clamped) + friction)
-    moment_zero += qbar * model.S_ref * model.L_ref * damping
+    damping = aero.damping(clamped[0:2]) * body_rate * terms.L_ref / (2 * speed)
+    moment_zero = coefficient_moment(terms, qbar, aero.base(clamped) + friction)
+    moment_zero += qbar * terms.S_ref * terms.L_ref * damping
     gyroscopic = -ca.cross(body_rate, inertia @ body_rate)
 
     deflection = ca.SX.sym("deflection")
@@ -132,7 +152,7 @@ def attitude_model(
             [ca.jacobian(fin(ca.vertcat(condition_sym, deflection)), deflection)],
         )
         slope = sensitivity(clamped, _clamp(linearisation_fins[i], database.delta))
-        columns.append(coefficient_moment(model, qbar, slope))
+        columns.append(coefficient_moment(terms, qbar, slope))
     return AttitudeModel(
         kinematics=t,
         drift=t @ (inertia_inv @ (moment_zero + gyroscopic)),

@@ -44,15 +44,17 @@ def attitude_errors(
     return attitude - attitude_c, t @ body_rate - attitude_rate_c
 
 
-def smoothed_unit(error: Vector, varpi: float) -> Vector:
+def smoothed_unit(error: Vector, varpi: float | ca.SX) -> Vector:
     """e / (|e| + varpi) (Remark 6); for varpi = 0 the unit vector, zero at e = 0."""
     norm = ca.norm_2(error)
+    if isinstance(varpi, ca.SX):  # a symbol (the compiled controller): both cases in one
+        return error / ca.if_else(varpi > 0, norm + varpi, ca.fmax(norm, _TINY))
     if varpi > 0:
         return error / (norm + varpi)
     return error / ca.fmax(norm, _TINY)
 
 
-def twisting_term(e_y: Vector, e_omega: Vector, gains: TwistingGains, varpi: float) -> Vector:
+def twisting_term(e_y: Vector, e_omega: Vector, gains: TwistingGains, varpi: float | ca.SX) -> Vector:
     """u_tw [rad/s^2] of (21) with Remark 6's smoothing."""
     k1, k2, k3, k4 = gains
     return (

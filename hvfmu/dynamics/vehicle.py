@@ -9,9 +9,10 @@ and angular accelerations (the paper's case D).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
 from hvfmu import paper
@@ -114,6 +115,10 @@ class VehicleParams:
 
 _FUNCTIONS: dict[tuple[int, int], tuple] = {}
 
+COMPILED_SUBSTEPS = 1
+"""The sub-steps of the compiled step function (:func:`compiled_functions`); other sub-step
+counts are evaluated by CasADi."""
+
 
 def _functions(database: AeroDatabase, substeps: int) -> tuple:
     """The step and rate functions of a database, built once per (database, substeps)."""
@@ -124,19 +129,30 @@ def _functions(database: AeroDatabase, substeps: int) -> tuple:
     return _FUNCTIONS[key][1:]
 
 
+def compiled_functions(database: AeroDatabase) -> tuple[ca.Function, ca.Function]:
+    """What a compiled vehicle holds: ``vehicle_step`` with :data:`COMPILED_SUBSTEPS` sub-steps
+    and ``vehicle_rate`` (:mod:`hvfmu.dynamics.equations`), of ``database``."""
+    return _functions(database, COMPILED_SUBSTEPS)
+
+
 class Vehicle:
     """The hypersonic vehicle stepped at the communication rate.
 
     ``step(time, dt, fins)`` integrates over ``[time, time + dt]`` with the effective fin deflections
     ``fins`` [rad] (paper's fin order) held constant. ``state`` is the true state, ``outputs`` the sensed
     signals in :data:`OUTPUT_NAMES` order (valid right after construction: the angular acceleration there
-    is that of the initial state with zero fin deflection).
+    is that of the initial state with zero fin deflection). ``functions`` may hold
+    :func:`compiled_functions` of the same database compiled (by name); they serve the default
+    sub-steps, CasADi evaluates the rest.
     """
 
-    def __init__(self, params: VehicleParams | None = None, database: AeroDatabase | None = None) -> None:
+    def __init__(self, params: VehicleParams | None = None, database: AeroDatabase | None = None,
+                 functions: Mapping[str, ca.Function] | None = None) -> None:
         self.params = params or VehicleParams()
         self.database = database or AeroDatabase.load()
         step_fn, rate_fn = _functions(self.database, self.params.substeps)
+        if functions and self.params.substeps == COMPILED_SUBSTEPS:
+            step_fn, rate_fn = functions["vehicle_step"], functions["vehicle_rate"]
         self.time = 0.0
         self.state = self.params.initial_state()
         self.derived = np.zeros(len(DERIVED_OUTPUTS))
