@@ -1,7 +1,10 @@
-"""A full flight (default scenario ``fault``): the co-simulation against the plain-Python harness.
+"""A full flight (default scenario ``fault``): compiled FMUs, CasADi-evaluated FMUs, the harness.
 
 1. co-simulation: the four FMUs under the fmpy master (``Master.run``: loading and instantiating
-   the FMUs, initialization, every step; results kept in memory, no files);
+   the FMUs, initialization, every step; results kept in memory, no files), once with the
+   FMUs' compiled functions and once with CasADi's evaluation of the same expressions (the
+   fallback: ``HVFMU_COMPILED=0``), and the largest difference of any recorded signal between
+   the two;
 2. harness: :func:`hvfmu.closed_loop.fly` with the same components, parameters, order and steps
    (the master's step count), timed from importing hvfmu (as the FMUs do within ``Master.run``)
    and loading the aerodynamic database to the end of the flight;
@@ -11,9 +14,10 @@
 Each flight runs in a fresh process, so neither inherits the other's imports or caches; two
 times are printed for each: the flight itself (from the master's or the harness's start) and
 the whole process (interpreter start and imports included, as a user waits for it). Both are the
-best of ``--repeat`` runs (the machine is shared). The budget (issue 5): the co-simulated flight
-in at most 10 s and within 25 % of the harness. ``python benchmarks/bench_cosim.py
-[--scenario NAME] [--stop-time T] [--repeat R] [--profile]``
+best of ``--repeat`` runs (the machine is shared); the load average (``os.getloadavg``) is
+printed before and after. Goals: the compiled flight at least 3 times faster than the
+CasADi-evaluated one (issue 14), within 25 % of the harness (issue 5). ``python
+benchmarks/bench_cosim.py [--scenario NAME] [--stop-time T] [--repeat R] [--profile]``
 """
 
 from __future__ import annotations
@@ -28,11 +32,17 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
+import numpy as np
+
 STARTED = time.perf_counter()
 REPO = Path(__file__).resolve().parent.parent
-BUDGET_S = 10.0
-BUDGET_RATIO = 1.25
+GOAL_SPEEDUP = 3.0
 _CALLS = ("set_inputs", "step", "get_outputs")
+_COSIMULATIONS = ("compiled", "evaluated")
+
+
+def _load(load: tuple[float, float, float]) -> str:
+    return "/".join(f"{value:.1f}" for value in load)
 
 
 def _system(archive: Path, stop_time: float | None):
@@ -46,9 +56,10 @@ def _system(archive: Path, stop_time: float | None):
                        RunOverrides(stop_time, None, False, None, ()))
 
 
-def cosimulation(archive: Path, stop_time: float | None, profile: bool) -> dict:
+def cosimulation(archive: Path, stop_time: float | None, profile: bool, keep: Path) -> dict:
     """The flight through the master: wall time [s] of ``Master.run``, steps, and with
-    ``profile`` the seconds spent in each component's set/doStep/get calls."""
+    ``profile`` the seconds spent in each component's set/doStep/get calls; the recorded values
+    saved to ``keep`` (``.npy``)."""
     from orchestration.master import Master
 
     class TimedMaster(Master):
@@ -82,6 +93,7 @@ def cosimulation(archive: Path, stop_time: float | None, profile: bool) -> dict:
         wall = time.perf_counter() - started
     if outcome.status != "completed":
         raise SystemExit(f"co-simulation {outcome.status}: {outcome.message}")
+    np.save(keep, outcome.results.values)
     return {"flight_s": wall, "steps": outcome.steps_completed, "step_size": system.step_size,
             "order": list(system.execution_order), "spent": dict(getattr(master, "spent", {}))}
 
@@ -110,8 +122,8 @@ def harness(archive: Path, stop_time: float | None) -> dict:
 
 
 def _child(args: argparse.Namespace) -> None:
-    if args.child == "cosim":
-        report = cosimulation(args.archive, args.stop_time, args.profile)
+    if args.child in _COSIMULATIONS:
+        report = cosimulation(args.archive, args.stop_time, args.profile, args.keep)
     else:
         report = harness(args.archive, args.stop_time)
     report["process_s"] = time.perf_counter() - STARTED
@@ -119,18 +131,20 @@ def _child(args: argparse.Namespace) -> None:
     os._exit(0)  # pythonfmu FMUs may be loaded in this process (docs/orchestration.md)
 
 
-def _measure(mode: str, archive: Path, args: argparse.Namespace) -> dict:
+def _measure(mode: str, archive: Path, args: argparse.Namespace, keep: Path) -> dict:
     """Best (shortest flight) of ``--repeat`` fresh processes; adds the process wall time."""
     command = [sys.executable, str(Path(__file__).resolve()), "--child", mode,
-               "--archive", str(archive)]
+               "--archive", str(archive), "--keep", str(keep)]
     if args.stop_time is not None:
         command += ["--stop-time", repr(args.stop_time)]
-    if args.profile and mode == "cosim":
+    if args.profile and mode in _COSIMULATIONS:
         command.append("--profile")
+    env = dict(os.environ, HVFMU_COMPILED="0" if mode == "evaluated" else "1")
     reports = []
     for _ in range(args.repeat):
         started = time.perf_counter()
-        done = subprocess.run(command, capture_output=True, text=True, check=False, cwd=REPO)
+        done = subprocess.run(command, capture_output=True, text=True, check=False, cwd=REPO,
+                              env=env)
         if done.returncode != 0:
             raise SystemExit(f"{mode} run failed: {done.stderr.strip()}")
         report = json.loads(done.stdout.strip().splitlines()[-1])
@@ -145,8 +159,9 @@ def main() -> None:
     parser.add_argument("--stop-time", type=float, help="shorter flight [s] (default: full)")
     parser.add_argument("--repeat", type=int, default=1, help="runs of each (best counts)")
     parser.add_argument("--profile", action="store_true", help="time each FMU call")
-    parser.add_argument("--child", choices=("cosim", "harness"), help=argparse.SUPPRESS)
+    parser.add_argument("--child", choices=(*_COSIMULATIONS, "harness"), help=argparse.SUPPRESS)
     parser.add_argument("--archive", type=Path, help=argparse.SUPPRESS)
+    parser.add_argument("--keep", type=Path, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
         _child(args)
@@ -154,30 +169,45 @@ def main() -> None:
     from reentry.assembly import ensure_built
 
     archive = ensure_built(REPO / "ssp" / f"{args.scenario}.ssp")
-    cosim = _measure("cosim", archive, args)
-    plain = _measure("harness", archive, args)
+    load_before = os.getloadavg()
+    kept = Path(tempfile.mkdtemp(prefix="bench_cosim_values_"))
+    flights = {mode: _measure(mode, archive, args, kept / f"{mode}.npy")
+               for mode in (*_COSIMULATIONS, "harness")}
+    load_after = os.getloadavg()
+    cosim, evaluated, plain = flights["compiled"], flights["evaluated"], flights["harness"]
     steps = cosim["steps"]
-    if plain["steps"] != steps:
-        raise SystemExit(f"step counts differ: {steps} vs {plain['steps']}")
+    if {report["steps"] for report in flights.values()} != {steps}:
+        raise SystemExit(f"step counts differ: {[r['steps'] for r in flights.values()]}")
+    compiled_values, evaluated_values = (np.load(kept / f"{m}.npy") for m in _COSIMULATIONS)
+    difference = np.abs(compiled_values - evaluated_values)
+    scale = np.maximum(np.abs(evaluated_values), np.finfo(float).tiny)
     print(f"{args.scenario}: {steps} steps of {cosim['step_size']} s "
-          f"({steps * cosim['step_size']:.2f} s of flight), best of {args.repeat}")
-    print(f"  {'':34s} {'flight':>8s} {'us/step':>8s} {'process':>8s}")
-    for label, report in (("co-simulation (4 FMUs, fmpy master)", cosim),
-                          ("plain-Python harness", plain)):
-        print(f"  {label:34s} {report['flight_s']:7.2f}s {report['flight_s'] / steps * 1e6:8.1f} "
+          f"({steps * cosim['step_size']:.2f} s of flight), best of {args.repeat}; load average "
+          f"{_load(load_before)} before, {_load(load_after)} after ({os.cpu_count()} CPUs)")
+    print(f"  {'':38s} {'flight':>8s} {'us/step':>8s} {'process':>8s}")
+    for label, report in (("co-simulation, compiled functions", cosim),
+                          ("co-simulation, CasADi evaluation", evaluated),
+                          ("plain-Python harness (CasADi evaluation)", plain)):
+        print(f"  {label:38s} {report['flight_s']:7.2f}s {report['flight_s'] / steps * 1e6:8.1f} "
               f"{report['process_s']:7.2f}s")
-    print(f"  harness stepping loop alone        {plain['loop_s']:7.2f}s "
+    print(f"  harness stepping loop alone            {plain['loop_s']:7.2f}s "
           f"{plain['loop_s'] / steps * 1e6:8.1f}")
-    print(f"  ratio co-simulation / harness      {cosim['flight_s'] / plain['flight_s']:7.2f} "
-          f"(process {cosim['process_s'] / plain['process_s']:.2f})   budget {BUDGET_RATIO:g}, "
-          f"co-simulated flight <= {BUDGET_S:g} s")
-    if cosim["spent"]:
-        spent = cosim["spent"]
-        print(f"  co-simulation per step [us]        {'set':>8s} {'doStep':>8s} {'get':>8s}")
-        for name in cosim["order"]:
+    print(f"  ratio CasADi evaluation / compiled     {evaluated['flight_s'] / cosim['flight_s']:7.2f}"
+          f"   goal >= {GOAL_SPEEDUP:g} (moonshot 5)")
+    print(f"  ratio compiled / harness               {cosim['flight_s'] / plain['flight_s']:7.2f} "
+          f"(CasADi evaluation / harness {evaluated['flight_s'] / plain['flight_s']:.2f})")
+    print(f"  compiled vs CasADi evaluation: {int(np.count_nonzero(difference))} of "
+          f"{difference.size} recorded values differ; largest |difference| "
+          f"{difference.max():.3g}, relative {(difference / scale).max():.3g}")
+    for label, report in (("compiled", cosim), ("CasADi evaluation", evaluated)):
+        if not report["spent"]:
+            continue
+        spent = report["spent"]
+        print(f"  per step [us], {label:23s} {'set':>8s} {'doStep':>8s} {'get':>8s}")
+        for name in report["order"]:
             row = [spent.get(f"{name}.{call}", 0.0) / steps * 1e6 for call in _CALLS]
-            print(f"    {name:32s} {row[0]:8.1f} {row[1]:8.1f} {row[2]:8.1f}")
-        rest = cosim["flight_s"] - sum(spent.values())
+            print(f"    {name:34s} {row[0]:8.1f} {row[1]:8.1f} {row[2]:8.1f}")
+        rest = report["flight_s"] - sum(spent.values())
         print(f"    startup (load, instantiate, initialize) and the master: {rest:.2f} s")
 
 
