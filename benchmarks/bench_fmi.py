@@ -11,8 +11,11 @@ each FMU, the same component with the same inputs is stepped N times
   ``fmi3GetFloat64`` likewise.
 
 The two are timed alternately and the fastest of the repeats of each is kept (the machine may
-be shared). It prints microseconds per step of each and the overhead (budget: FMI adds at most
-25 %). The reference FMU plays back a synthetic table written for the run.
+be shared). It prints microseconds per step of each and the overhead (goals: FMI adds at most
+5 us per step, issue 14, and at most 25 %), with the load average (``os.getloadavg``). The direct
+vehicle and controller run the functions the FMU carries compiled (the FMU's own library; CasADi's
+evaluation with ``HVFMU_COMPILED=0`` or an FMU built without a compiler), so both sides compute
+alike. The reference FMU plays back a synthetic table written for the run.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ import argparse
 import ctypes
 import functools
 import math
+import os
 import tempfile
 import time
 from collections.abc import Callable
@@ -32,6 +36,7 @@ from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2True, fmi2ValueReference
 from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64
 
 from fmus.build import DIST, build
+from fmus.runtime.compiled import compiled_functions
 from hvfmu.actuators import ActuatorBank, ActuatorParams
 from hvfmu.aero.database import AeroDatabase
 from hvfmu.control.controller import AttitudeController, ControllerParams
@@ -40,6 +45,7 @@ from hvfmu.guidance.reference import ReferenceTrajectory
 
 DT = 0.005
 BUDGET = 0.25
+BUDGET_US = 5.0
 D = math.radians
 
 Inputs = list[list[float]]
@@ -167,20 +173,25 @@ def main() -> None:
     paths = build(args.dist, names=args.models or None)
     steps, repeats = args.steps, args.repeats
     database = AeroDatabase.load()
+    compiled = {model: _compiled(paths, model) if model in paths else None
+                for model in ("HvVehicle", "HvController")}
 
     with tempfile.TemporaryDirectory() as scratch:
         table = _trajectory(Path(scratch) / "bench_trajectory.csv")
         cases = {
             "HvActuator": (_actuator_inputs(steps), {}, lambda: _actuator_step()),
             "HvActuatorFmi3": (_actuator_inputs(steps), {}, lambda: _actuator_step()),
-            "HvVehicle": (_vehicle_inputs(steps), {}, lambda: _vehicle_step(database)),
+            "HvVehicle": (_vehicle_inputs(steps), {},
+                          lambda: _vehicle_step(database, compiled["HvVehicle"])),
             "HvReference": ([[]] * steps, {"trajectory": str(table)},
                             lambda: _reference_step(table)),
             "HvController": (_controller_inputs(steps), {},
-                             lambda: _controller_step(database)),
+                             lambda: _controller_step(database, compiled["HvController"])),
         }  # fmt: skip
+        print("load average " + "/".join(f"{v:.1f}" for v in os.getloadavg())
+              + f" ({os.cpu_count()} CPUs)")
         print(f"{'FMU':14s} {'direct us':>10s} {'FMI us':>10s} {'added us':>9s} {'overhead':>9s}"
-              "   (budget +25 %)")
+              f"   (goals +{BUDGET_US:g} us, +25 %)")
         for name, (inputs, start_values, make) in cases.items():
             if name not in paths:
                 continue
@@ -190,7 +201,8 @@ def main() -> None:
                 direct = min(direct, direct_run(make, inputs))
                 through = min(through, fmi_run(inputs))
             overhead = through / direct - 1.0
-            verdict = "ok" if overhead <= BUDGET else "OVER BUDGET"
+            verdict = ("ok" if through - direct <= BUDGET_US else "over 5 us") + (
+                ", ok" if overhead <= BUDGET else ", over 25 %")
             print(f"{name:14s} {direct:10.1f} {through:10.1f} {through - direct:9.1f} "
                   f"{overhead:+9.1%}   {verdict}")
 
@@ -205,8 +217,14 @@ def _actuator_step() -> Callable[[float, list[float]], object]:
     return step
 
 
-def _vehicle_step(database: AeroDatabase) -> Callable[[float, list[float]], object]:
-    vehicle = Vehicle(VehicleParams(), database)
+def _compiled(paths: dict[str, Path], model: str) -> dict | None:
+    """The compiled functions the FMU carries (None: it evaluates with CasADi)."""
+    return compiled_functions(str(Path(extract(paths[model])) / "resources"))
+
+
+def _vehicle_step(database: AeroDatabase, functions: dict | None
+                  ) -> Callable[[float, list[float]], object]:
+    vehicle = Vehicle(VehicleParams(), database, functions)
 
     def step(t: float, u: list[float]) -> object:
         vehicle.step(t, DT, u)
@@ -220,8 +238,9 @@ def _reference_step(table: Path) -> Callable[[float, list[float]], object]:
     return lambda t, _: list(reference.evaluate(t + DT))
 
 
-def _controller_step(database: AeroDatabase) -> Callable[[float, list[float]], object]:
-    controller = AttitudeController(ControllerParams(), database)
+def _controller_step(database: AeroDatabase, functions: dict | None
+                     ) -> Callable[[float, list[float]], object]:
+    controller = AttitudeController(ControllerParams(), database, functions)
 
     def step(_: float, u: list[float]) -> object:
         controller.step(u[:17], u[17:])

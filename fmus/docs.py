@@ -66,6 +66,32 @@ every FMU into the host's one Python interpreter, so same-named packages would c
 data (`aero_database.json`, `reference_trajectory.csv`) in `resources/`. It runs from any folder;
 it does not need this repository.
 
+### Compiled functions
+
+HvVehicle and HvController also carry their per-step CasADi functions compiled to C
+(`resources/compiled_functions.so` and its manifest `compiled_functions.json`): the vehicle's
+step (one RK4 sub-step, the default) and rate, and one function per registered control law with
+the law's numbers (gains, varpi, filter coefficients, nominal model) as inputs. The build
+generates the C with `casadi.CodeGenerator` from the same expressions the slaves otherwise
+evaluate (`hvfmu/compiled/library.py`; CasADi's generic B-spline routine is exchanged for
+`hvfmu/compiled/bspline.c`, the same arithmetic in the same order, unrolled for the database's
+cubic splines) and compiles it with `$CC`, else `cc`, `gcc` or `clang` (`-O3 -fPIC -shared`, no
+host-specific instructions; about 10 s for both FMUs on a quiet 2-core machine). The compiler's
+version is part of the GUID, so a new compiler rebuilds them.
+
+- **No C compiler** (or `CC=none`): the build says so on one line and the FMUs carry no library;
+  their slaves evaluate the same expressions with CasADi, about three times slower per flight.
+- **When a slave uses the library**: the FMU carries it, it was built for this platform
+  (`linux-x86_64`, ...), the FMU's `aero_database.json` is the one it was built from (its SHA-256
+  is in the manifest: a database swapped into the FMU after the build is evaluated, not the old
+  compiled tables), and `HVFMU_COMPILED` is not `0`. `HVFMU_COMPILED=0` runs CasADi's
+  evaluation instead: the comparison `benchmarks/bench_cosim.py` makes.
+- **Same results**: on the machine the docs were measured on, the whole `fault` flight is bit
+  for bit the same either way (docs/scenarios.md, "Speed"); the tests require 1e-12
+  (`tests/fmus/test_compiled.py` says why).
+- HvVehicle with `substeps` other than 1 evaluates its step and rate with CasADi (the library
+  holds the one-sub-step function).
+
 ## How to add an FMU
 
 1. A folder `fmus/<model>/` with an empty-but-for-a-docstring `__init__.py`, a `README.md`,

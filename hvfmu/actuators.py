@@ -198,6 +198,11 @@ class ActuatorBank:
         """Effective deflections (4,) [rad] the airframe sees (faults applied, noise-free)."""
         return np.array(self._effective)
 
+    def readings(self) -> list[float]:
+        """The sensed then the effective deflections (8) [rad], as one list (what a slave
+        publishes each step)."""
+        return self._measured + self._effective
+
     def step(self, time: float, dt: float, commands: Sequence[float]) -> None:
         """Advance the fins over [time, time + dt] [s] with the commands (4,) [rad] held."""
         if len(commands) != FIN_COUNT:

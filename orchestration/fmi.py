@@ -3,8 +3,9 @@
 The master speaks to :class:`SlaveAdapter`; :func:`open_slave` picks the implementation from
 the model description's ``fmiVersion``: :class:`Fmi2Adapter` over ``FMU2Slave``,
 :class:`Fmi3Adapter` over ``FMU3Slave``. The hot path (set inputs, doStep, get outputs) goes
-through fmpy's typed ``fmi2SetReal``/``fmi2GetReal``/``fmi2DoStep`` (FMI 3.0:
-``fmi3SetFloat64``/``fmi3GetFloat64``/``fmi3DoStep``) with value-reference and value arrays
+through fmpy's typed ctypes functions ``fmi2SetReal``/``fmi2GetReal``/``fmi2DoStep``, called
+directly with the status checked as fmpy checks it (FMI 3.0: fmpy's ``fmi3SetFloat64``/
+``fmi3GetFloat64``/``fmi3DoStep``) with value-reference and value arrays
 prepared once (:meth:`SlaveAdapter.reader`, :meth:`SlaveAdapter.writer`): the values live in
 numpy arrays that the ctypes buffers share, so a cycle builds no list, dict or string.
 
@@ -182,6 +183,24 @@ class _Instance:
             pass
 
 
+_WARNING = 1
+"""The highest status a call may return without failing (fmi2Warning, fmi3Warning)."""
+
+
+def _checked(fmu: FMU2Slave, name: str, *arguments: object) -> Callable[[], None]:
+    """A no-argument call of the FMU's C function ``name`` with ``arguments``, raising fmpy's
+    ``FMICallException`` on a status above warning, as fmpy's own method does: the same ctypes
+    function (fmpy set its argument types), without fmpy's two Python frames per call."""
+    function = getattr(fmu.dll, name)
+
+    def call() -> None:
+        status = function(*arguments)
+        if status > _WARNING:
+            raise FMICallException(function=name, status=status)
+
+    return call
+
+
 _LOG_ROUTES: weakref.WeakValueDictionary[bytes, _Instance] = weakref.WeakValueDictionary()
 """The live FMI 2.0 instances by instance name, for the process-wide logger callback."""
 
@@ -245,22 +264,26 @@ class Fmi2Adapter(_Instance):
                buffer: np.ndarray) -> Callable[[], object]:
         """A no-argument call that fills ``buffer`` (shared, not copied) from the FMU."""
         vrs, count, values = self._prepared(value_type, references, buffer)
-        get = self._fmu.fmi2GetReal if value_type == "Real" else (
-            self._fmu.fmi2GetInteger if value_type == "Integer" else self._fmu.fmi2GetBoolean)
-        return functools.partial(get, self._fmu.component, vrs, count, values)
+        return _checked(self._fmu, f"fmi2Get{value_type}", self._fmu.component, vrs, count,
+                        values)
 
     def writer(self, value_type: str, references: Sequence[int],
                buffer: np.ndarray) -> Callable[[], object]:
         """A no-argument call that sends ``buffer``'s current contents to the FMU."""
         vrs, count, values = self._prepared(value_type, references, buffer)
-        put = self._fmu.fmi2SetReal if value_type == "Real" else (
-            self._fmu.fmi2SetInteger if value_type == "Integer" else self._fmu.fmi2SetBoolean)
-        return functools.partial(put, self._fmu.component, vrs, count, values)
+        return _checked(self._fmu, f"fmi2Set{value_type}", self._fmu.component, vrs, count,
+                        values)
 
     def stepper(self) -> Callable[[float, float], object]:
         """``step(current_time, step_size)``: fmi2DoStep with noSetFMUStatePriorToCurrentPoint."""
-        return functools.partial(self._fmu.fmi2DoStep, self._fmu.component,
-                                 noSetFMUStatePriorToCurrentPoint=1)
+        function, component = self._fmu.dll.fmi2DoStep, self._fmu.component
+
+        def step(current_time: float, step_size: float) -> None:
+            status = function(component, current_time, step_size, 1)
+            if status > _WARNING:
+                raise FMICallException(function="fmi2DoStep", status=status)
+
+        return step
 
     def _free(self) -> None:
         self._fmu.fmi2FreeInstance(self._fmu.component)

@@ -27,4 +27,4 @@ class ActuatorSteps(DelegatingSlave):
         return self._outputs()
 
     def _outputs(self) -> list[float]:
-        return self.bank.measured.tolist() + self.bank.effective.tolist()
+        return self.bank.readings()

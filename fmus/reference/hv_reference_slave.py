@@ -46,5 +46,5 @@ class HvReference(DelegatingSlave, Fmi2Slave):
                                  "resources folder, or an absolute path)") from None
         return list(self.trajectory.evaluate(self.start_time))
 
-    def _advance(self, time: float, dt: float, _: list[float]) -> list[float]:
-        return list(self.trajectory.evaluate(time + dt))
+    def _advance(self, time: float, dt: float, _: list[float]) -> tuple[float, ...]:
+        return self.trajectory.evaluate(time + dt)

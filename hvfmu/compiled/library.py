@@ -24,7 +24,7 @@ from pathlib import Path
 
 import casadi as ca
 
-FLAGS = ("-O2", "-fPIC", "-shared")
+FLAGS = ("-O3", "-fPIC", "-shared")
 """Compiler flags: optimised, position independent, no host-specific instructions (the library
 must run wherever the FMU's platform runs)."""
 
