@@ -14,8 +14,10 @@
 Each flight runs in a fresh process, so neither inherits the other's imports or caches; two
 times are printed for each: the flight itself (from the master's or the harness's start) and
 the whole process (interpreter start and imports included, as a user waits for it). Both are the
-best of ``--repeat`` runs (the machine is shared); the load average (``os.getloadavg``) is
-printed before and after. Goals: the compiled flight at least 3 times faster than the
+best of ``--repeat`` runs (the machine is shared), with the flight's CPU time beside its wall time
+(the main thread's, ``time.thread_time``: what the flight itself computed, less disturbed by
+other work on a loaded machine); the load average (``os.getloadavg``) is printed before and
+after. Goals: the compiled flight at least 3 times faster than the
 CasADi-evaluated one (issue 14), within 25 % of the harness (issue 5). ``python
 benchmarks/bench_cosim.py [--scenario NAME] [--stop-time T] [--repeat R] [--profile]``
 """
@@ -88,13 +90,13 @@ def cosimulation(archive: Path, stop_time: float | None, profile: bool, keep: Pa
     system = _system(archive, stop_time)
     master = TimedMaster(system) if profile else Master(system)
     with master:
-        started = time.perf_counter()
+        started, cpu_started = time.perf_counter(), time.thread_time()
         outcome = master.run()
-        wall = time.perf_counter() - started
+        wall, cpu = time.perf_counter() - started, time.thread_time() - cpu_started
     if outcome.status != "completed":
         raise SystemExit(f"co-simulation {outcome.status}: {outcome.message}")
     np.save(keep, outcome.results.values)
-    return {"flight_s": wall, "steps": outcome.steps_completed, "step_size": system.step_size,
+    return {"flight_s": wall, "cpu_s": cpu, "steps": outcome.steps_completed, "step_size": system.step_size,
             "order": list(system.execution_order), "spent": dict(getattr(master, "spent", {}))}
 
 
@@ -102,7 +104,7 @@ def harness(archive: Path, stop_time: float | None) -> dict:
     """The same flight through the harness, configured with the scenario's resolved start values:
     wall time [s] from importing hvfmu to the end, and of the stepping loop alone."""
     system = _system(archive, stop_time)
-    started = time.perf_counter()
+    started, cpu_started = time.perf_counter(), time.thread_time()
     from hvfmu.aero.database import AeroDatabase
     from hvfmu.closed_loop import fly
     from hvfmu.guidance.reference import ReferenceTrajectory
@@ -115,10 +117,11 @@ def harness(archive: Path, stop_time: float | None) -> dict:
     flying = time.perf_counter()
     steps = step_count(system.start_time, system.stop_time, system.step_size)  # the master's
     result = fly(*components, reference.evaluate, steps * system.step_size, system.step_size)
-    ended = time.perf_counter()
+    ended, cpu = time.perf_counter(), time.thread_time() - cpu_started
     if not result.completed:
         raise SystemExit(f"harness flight stopped: {result.message}")
-    return {"flight_s": ended - started, "loop_s": ended - flying, "steps": len(result.time) - 1}
+    return {"flight_s": ended - started, "cpu_s": cpu, "loop_s": ended - flying,
+            "steps": len(result.time) - 1}
 
 
 def _child(args: argparse.Namespace) -> None:
@@ -184,18 +187,21 @@ def main() -> None:
     print(f"{args.scenario}: {steps} steps of {cosim['step_size']} s "
           f"({steps * cosim['step_size']:.2f} s of flight), best of {args.repeat}; load average "
           f"{_load(load_before)} before, {_load(load_after)} after ({os.cpu_count()} CPUs)")
-    print(f"  {'':38s} {'flight':>8s} {'us/step':>8s} {'process':>8s}")
+    print(f"  {'':41s} {'flight':>8s} {'us/step':>8s} {'CPU':>8s} {'us/step':>8s} {'process':>8s}")
     for label, report in (("co-simulation, compiled functions", cosim),
                           ("co-simulation, CasADi evaluation", evaluated),
                           ("plain-Python harness (CasADi evaluation)", plain)):
-        print(f"  {label:38s} {report['flight_s']:7.2f}s {report['flight_s'] / steps * 1e6:8.1f} "
+        print(f"  {label:41s} {report['flight_s']:7.2f}s {report['flight_s'] / steps * 1e6:8.1f} "
+              f"{report['cpu_s']:7.2f}s {report['cpu_s'] / steps * 1e6:8.1f} "
               f"{report['process_s']:7.2f}s")
-    print(f"  harness stepping loop alone            {plain['loop_s']:7.2f}s "
+    print(f"  harness stepping loop alone               {plain['loop_s']:7.2f}s "
           f"{plain['loop_s'] / steps * 1e6:8.1f}")
     print(f"  ratio CasADi evaluation / compiled     {evaluated['flight_s'] / cosim['flight_s']:7.2f}"
-          f"   goal >= {GOAL_SPEEDUP:g} (moonshot 5)")
+          f" (CPU {evaluated['cpu_s'] / cosim['cpu_s']:.2f})   goal >= {GOAL_SPEEDUP:g} "
+          "(moonshot 5)")
     print(f"  ratio compiled / harness               {cosim['flight_s'] / plain['flight_s']:7.2f} "
-          f"(CasADi evaluation / harness {evaluated['flight_s'] / plain['flight_s']:.2f})")
+          f"(CPU {cosim['cpu_s'] / plain['cpu_s']:.2f}; CasADi evaluation / harness "
+          f"{evaluated['flight_s'] / plain['flight_s']:.2f})")
     print(f"  compiled vs CasADi evaluation: {int(np.count_nonzero(difference))} of "
           f"{difference.size} recorded values differ; largest |difference| "
           f"{difference.max():.3g}, relative {(difference / scale).max():.3g}")

@@ -14,7 +14,15 @@ instantiating the FMUs, initialization, the steps; the engines: loading the arch
 last step), the whole process's wall time, and the ratio of the run's wall time to our
 Jacobi run's. Times are the best of ``--repeat`` runs.
 
-``python benchmarks/bench_engines.py [--scenario fault] [--stop-time 30] [--repeat 1]``
+Then the per-step budget: each configuration runs once more over ``--short`` seconds, and the
+difference of the two wall times over the difference of the step counts is its cost per step
+without the start-up. Beside it, what the four FMUs cost (``bench_fmi.py --json``, each
+stepped directly and through fmpy's ctypes calls): FMU compute (the direct steps, the same for
+every engine), FMI calls (what pythonfmu and the calls add: ours), and the rest, the master's
+own loop (for libcosim and Ecos their FMI calls and loop together). The load average
+(``os.getloadavg``) is printed before and after.
+
+``python benchmarks/bench_engines.py [--scenario fault] [--stop-time 30] [--short 5] [--repeat 1]``
 """
 
 from __future__ import annotations
@@ -35,6 +43,8 @@ from orchestration.results import Results, read_csv
 from reentry.assembly import ensure_built
 
 REPO = Path(__file__).resolve().parent.parent
+FMI2_MODELS = ("HvReference", "HvController", "HvActuator", "HvVehicle")
+"""The FMUs of the scenarios the budget is measured on."""
 
 
 @dataclass(frozen=True)
@@ -96,7 +106,10 @@ def main() -> None:
     parser.add_argument("--stop-time", type=float, default=30.0, metavar="T",
                         help="horizon in s (default 30)")
     parser.add_argument("--repeat", type=int, default=1, metavar="R", help="runs per row")
+    parser.add_argument("--short", type=float, default=5.0, metavar="S",
+                        help="the short horizon of the per-step budget in s (default 5)")
     args = parser.parse_args()
+    load_before = os.getloadavg()
     archive = Path(ensure_built(REPO / "ssp" / f"{args.scenario}.ssp"))
     work = Path(tempfile.mkdtemp(prefix="bench_engines_"))
     configured = configurations(archive, args.stop_time)
@@ -115,6 +128,42 @@ def main() -> None:
         print(f"| {configured[label][1]} | {args.scenario} | {args.stop_time:g} | "
               f"{max_abs_difference(run.results, reference.results):.3g} | {same_clock} | "
               f"{run.run_s:.2f} | {run.process_s:.2f} | {run.run_s / reference.run_s:.2f} |")
+    budget(archive, args, runs, work)
+    print(f"load average {_load(load_before)} before, {_load(os.getloadavg())} after "
+          f"({os.cpu_count()} CPUs)")
+
+
+def _load(load: tuple[float, float, float]) -> str:
+    return "/".join(f"{value:.1f}" for value in load)
+
+
+def budget(archive: Path, args: argparse.Namespace, runs: dict[str, Timed], work: Path) -> None:
+    """Print the per-step budget table (module docstring)."""
+    short = configurations(archive, args.short)
+    short_runs = {label: timed_run(command, work / f"{label}-short", args.repeat)
+                  for label, (command, _) in short.items()}
+    done = subprocess.run([sys.executable, str(REPO / "benchmarks" / "bench_fmi.py"), "--json",
+                           *FMI2_MODELS], cwd=REPO, capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        raise SystemExit(f"bench_fmi.py failed: {done.stderr.strip()[-500:]}")
+    fmus = json.loads(done.stdout.strip().splitlines()[-1])
+    compute = sum(m["direct_us"] for m in fmus.values())
+    calls = sum(m["fmi_us"] - m["direct_us"] for m in fmus.values())
+    print(f"\nPer step [us] ({args.stop_time:g} s against {args.short:g} s; FMU compute "
+          f"{compute:.1f} = " + " + ".join(f"{n} {m['direct_us']:.1f}" for n, m in fmus.items())
+          + ")")
+    print("| engine | per step | FMU compute | FMI calls | master loop | ratio to our Jacobi |")
+    print("|---|---|---|---|---|---|")
+    marginal = {}
+    for label, run in runs.items():
+        steps = len(run.results.time) - len(short_runs[label].results.time)
+        marginal[label] = (run.run_s - short_runs[label].run_s) / steps * 1e6
+    for label, per_step in marginal.items():
+        ours = label.startswith("ours")
+        fmi = f"{calls:.1f}" if ours else "(in the rest)"
+        loop = per_step - compute - (calls if ours else 0.0)
+        print(f"| {short[label][1]} | {per_step:.1f} | {compute:.1f} | {fmi} | {loop:.1f} | "
+              f"{per_step / marginal['ours-jacobi']:.2f} |")
 
 
 if __name__ == "__main__":

@@ -10,12 +10,14 @@ each FMU, the same component with the same inputs is stepped N times
   co-simulation master does per step); FMI 3.0: ``fmi3SetFloat64``, ``fmi3DoStep``,
   ``fmi3GetFloat64`` likewise.
 
-The two are timed alternately and the fastest of the repeats of each is kept (the machine may
-be shared). It prints microseconds per step of each and the overhead (goals: FMI adds at most
-5 us per step, issue 14, and at most 25 %), with the load average (``os.getloadavg``). The direct
-vehicle and controller run the functions the FMU carries compiled (the FMU's own library; CasADi's
-evaluation with ``HVFMU_COMPILED=0`` or an FMU built without a compiler), so both sides compute
-alike. The reference FMU plays back a synthetic table written for the run.
+The two are timed alternately, in CPU time of the calling thread (``time.thread_time``: the
+FMU's Python runs in it; other work on a loaded machine disturbs it less than wall time), and
+the fastest of the repeats of each is kept (the machine may be shared). It prints microseconds
+per step of each and the overhead (goals: FMI adds at most 5 us per step, issue 14, and at most
+25 %), with the load average (``os.getloadavg``). The direct vehicle and controller run the
+functions the FMU carries compiled (the FMU's own library; CasADi's evaluation with
+``HVFMU_COMPILED=0`` or an FMU built without a compiler), so both sides compute alike. The
+reference FMU plays back a synthetic table written for the run.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from __future__ import annotations
 import argparse
 import ctypes
 import functools
+import json
 import math
 import os
 import tempfile
@@ -92,10 +95,10 @@ def direct_run(make: Callable[[], Callable[[float, list[float]], object]],
                inputs: Inputs) -> float:
     """Microseconds per step of a ``step(t, u)`` closure made fresh (untimed)."""
     step = make()
-    start = time.perf_counter()
+    start = time.thread_time()
     for k, u in enumerate(inputs):
         step(k * DT, u)
-    return (time.perf_counter() - start) / len(inputs) * 1e6
+    return (time.thread_time() - start) / len(inputs) * 1e6
 
 
 class FmiRun:
@@ -146,14 +149,14 @@ class FmiRun:
             get_out = functools.partial(slave.fmi2GetReal, component, vr_out, n_out, values_out)
             do_step = functools.partial(slave.fmi2DoStep, component)
             step_args = (fmi2True,)
-        start = time.perf_counter()
+        start = time.thread_time()
         for k, u in enumerate(inputs):
             if n_in:
                 values_in[:] = u
                 set_in()
             do_step(k * DT, DT, *step_args)
             get_out()
-        elapsed = (time.perf_counter() - start) / len(inputs) * 1e6
+        elapsed = (time.thread_time() - start) / len(inputs) * 1e6
         slave.terminate()
         # the library stays loaded (docs/orchestration.md, "Process exit")
         if fmi3:
@@ -168,6 +171,8 @@ def main() -> None:
     parser.add_argument("--dist", type=Path, default=DIST)
     parser.add_argument("--steps", type=int, default=2000)
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--json", action="store_true",
+                        help="print {model: {direct_us, fmi_us}} as JSON instead of the table")
     parser.add_argument("models", nargs="*", help="model identifiers (default: all five)")
     args = parser.parse_args()
     paths = build(args.dist, names=args.models or None)
@@ -188,9 +193,11 @@ def main() -> None:
             "HvController": (_controller_inputs(steps), {},
                              lambda: _controller_step(database, compiled["HvController"])),
         }  # fmt: skip
-        print("load average " + "/".join(f"{v:.1f}" for v in os.getloadavg())
-              + f" ({os.cpu_count()} CPUs)")
-        print(f"{'FMU':14s} {'direct us':>10s} {'FMI us':>10s} {'added us':>9s} {'overhead':>9s}"
+        measured = {}
+        say = (lambda _: None) if args.json else print
+        say("load average " + "/".join(f"{v:.1f}" for v in os.getloadavg())
+            + f" ({os.cpu_count()} CPUs)")
+        say(f"{'FMU':14s} {'direct us':>10s} {'FMI us':>10s} {'added us':>9s} {'overhead':>9s}"
               f"   (goals +{BUDGET_US:g} us, +25 %)")
         for name, (inputs, start_values, make) in cases.items():
             if name not in paths:
@@ -203,8 +210,11 @@ def main() -> None:
             overhead = through / direct - 1.0
             verdict = ("ok" if through - direct <= BUDGET_US else "over 5 us") + (
                 ", ok" if overhead <= BUDGET else ", over 25 %")
-            print(f"{name:14s} {direct:10.1f} {through:10.1f} {through - direct:9.1f} "
+            measured[name] = {"direct_us": direct, "fmi_us": through}
+            say(f"{name:14s} {direct:10.1f} {through:10.1f} {through - direct:9.1f} "
                   f"{overhead:+9.1%}   {verdict}")
+        if args.json:
+            print(json.dumps(measured))
 
 
 def _actuator_step() -> Callable[[float, list[float]], object]:
