@@ -164,7 +164,7 @@ def function_name(law: str) -> str:
 
 def law_function(database: AeroDatabase, law: str) -> ca.Function:
     """``(measurements [17], reference [9], memory [27], settings [32]) -> (outputs [8],
-    memory_next [27])`` of a registered law, its numbers inputs (:data:`SETTINGS`).
+    memory_next [27])`` of a registered law, with its numbers as inputs (:data:`SETTINGS`).
 
     outputs: fin commands delta_cmd_1..4 [rad], e_alpha, e_beta, e_sigma [rad], residual_norm
     [rad/s^2]. memory: filter states, the last u_tw, the last Y_ddot_c and a started flag (zero at
