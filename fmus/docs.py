@@ -76,7 +76,7 @@ generates the C with `casadi.CodeGenerator` from the same expressions the slaves
 evaluate (`hvfmu/compiled/library.py`; CasADi's generic B-spline routine is exchanged for
 `hvfmu/compiled/bspline.c`, the same arithmetic in the same order, unrolled for the database's
 cubic splines) and compiles it with `$CC`, else `cc`, `gcc` or `clang` (`-O3 -fPIC -shared`, no
-host-specific instructions; about 10 s for both FMUs on a quiet 2-core machine). The compiler's
+host-specific instructions; about 20 s of CPU for both FMUs, 50 to 80 s at load 15 on 2 cores). The compiler's
 version is part of the GUID, so a new compiler rebuilds them.
 
 - **No C compiler** (or `CC=none`): the build says so on one line and the FMUs carry no library;
