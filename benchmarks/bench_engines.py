@@ -15,8 +15,9 @@ last step), the whole process's wall time, and the ratio of the run's wall time 
 Jacobi run's. Times are the best of ``--repeat`` runs.
 
 Then the per-step budget: each configuration runs once more over ``--short`` seconds, and the
-difference of the two wall times over the difference of the step counts is its cost per step
-without the start-up. Beside it, what the four FMUs cost (``bench_fmi.py --json``, each
+difference of the two CPU times (the process's, all threads: on a shared machine wall time
+measures the other work as much as the run) over the difference of the step counts is its cost
+per step without the start-up. Beside it, what the four FMUs cost (``bench_fmi.py --json``, each
 stepped directly and through fmpy's ctypes calls): FMU compute (the direct steps, the same for
 every engine), FMI calls (what pythonfmu and the calls add: ours), and the rest, the master's
 own loop (for libcosim and Ecos their FMI calls and loop together). The load average
@@ -30,6 +31,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -49,11 +51,13 @@ FMI2_MODELS = ("HvReference", "HvController", "HvActuator", "HvVehicle")
 
 @dataclass(frozen=True)
 class Timed:
-    """One configuration's results and its best times [s]."""
+    """One configuration's results and its best times [s] (``cpu_s``: the process's CPU time,
+    all its threads)."""
 
     results: Results
     run_s: float
     process_s: float
+    cpu_s: float
 
 
 def configurations(archive: Path, stop_time: float) -> dict[str, tuple[list[str], str]]:
@@ -77,19 +81,26 @@ def configurations(archive: Path, stop_time: float) -> dict[str, tuple[list[str]
 
 def timed_run(command: list[str], out: Path, repeat: int) -> Timed:
     """Run ``command --out out`` ``repeat`` times; the results and the best times."""
-    best_run = best_process = float("inf")
+    best_run = best_process = best_cpu = float("inf")
     for _ in range(repeat):
-        started = time.perf_counter()
+        started, cpu_started = time.perf_counter(), _children_cpu()
         done = subprocess.run([*command, "--out", str(out)], cwd=REPO, capture_output=True,
                               text=True, check=False)
         process_s = time.perf_counter() - started
+        best_cpu = min(best_cpu, _children_cpu() - cpu_started)
         if done.returncode != 0:
             raise SystemExit(f"{' '.join(command)} exited {done.returncode}: "
                              f"{done.stderr.strip()[-500:]}")
         summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
         best_run = min(best_run, summary["wall_time_s"])
         best_process = min(best_process, process_s)
-    return Timed(read_csv(out / "results.csv"), best_run, best_process)
+    return Timed(read_csv(out / "results.csv"), best_run, best_process, best_cpu)
+
+
+def _children_cpu() -> float:
+    """User and system CPU time [s] of the finished child processes so far."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def max_abs_difference(a: Results, b: Results) -> float:
@@ -120,14 +131,16 @@ def main() -> None:
                  "ours-jacobi": "ours-jacobi", "ours-gs": None}
     reference = runs["ours-jacobi"]
     print("| engine | scenario | horizon [s] | max abs diff vs our Jacobi | max abs diff vs our "
-          "Jacobi, engine's clock | wall time [s] | process [s] | ratio to our Jacobi |")
-    print("|---|---|---|---|---|---|---|---|")
+          "Jacobi, engine's clock | wall time [s] | process [s] | CPU [s] | ratio to our Jacobi "
+          "(CPU) |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for label, run in runs.items():
         same_clock = "" if own_clock[label] is None else \
             f"{max_abs_difference(run.results, runs[own_clock[label]].results):.3g}"
         print(f"| {configured[label][1]} | {args.scenario} | {args.stop_time:g} | "
               f"{max_abs_difference(run.results, reference.results):.3g} | {same_clock} | "
-              f"{run.run_s:.2f} | {run.process_s:.2f} | {run.run_s / reference.run_s:.2f} |")
+              f"{run.run_s:.2f} | {run.process_s:.2f} | {run.cpu_s:.2f} | "
+              f"{run.run_s / reference.run_s:.2f} ({run.cpu_s / reference.cpu_s:.2f}) |")
     budget(archive, args, runs, work)
     print(f"load average {_load(load_before)} before, {_load(os.getloadavg())} after "
           f"({os.cpu_count()} CPUs)")
@@ -149,7 +162,7 @@ def budget(archive: Path, args: argparse.Namespace, runs: dict[str, Timed], work
     fmus = json.loads(done.stdout.strip().splitlines()[-1])
     compute = sum(m["direct_us"] for m in fmus.values())
     calls = sum(m["fmi_us"] - m["direct_us"] for m in fmus.values())
-    print(f"\nPer step [us] ({args.stop_time:g} s against {args.short:g} s; FMU compute "
+    print(f"\nPer step [us of CPU] ({args.stop_time:g} s against {args.short:g} s; FMU compute "
           f"{compute:.1f} = " + " + ".join(f"{n} {m['direct_us']:.1f}" for n, m in fmus.items())
           + ")")
     print("| engine | per step | FMU compute | FMI calls | master loop | ratio to our Jacobi |")
@@ -157,7 +170,7 @@ def budget(archive: Path, args: argparse.Namespace, runs: dict[str, Timed], work
     marginal = {}
     for label, run in runs.items():
         steps = len(run.results.time) - len(short_runs[label].results.time)
-        marginal[label] = (run.run_s - short_runs[label].run_s) / steps * 1e6
+        marginal[label] = (run.cpu_s - short_runs[label].cpu_s) / steps * 1e6
     for label, per_step in marginal.items():
         ours = label.startswith("ours")
         fmi = f"{calls:.1f}" if ours else "(in the rest)"
