@@ -1,0 +1,209 @@
+"""Closed-loop entry guidance: speed-scheduled LQR tracking of the reference trajectory.
+
+The guidance turns the vehicle's navigation state (h, V, gamma, psi, lon, lat) into the nine
+attitude commands the controllers take (alpha_c, beta_c, sigma_c with their first and second
+derivatives), so that the flight follows the reference trajectory's altitude, flight-path angle
+and heading *as functions of speed* and ends where the mission ends, at V = V_f:
+
+1. progress: the speed index ``V_i = min(V_i, V)`` (it never runs back if the speed rises);
+2. the reference at ``V_i`` (linear interpolation on the table's speed grid): z_ref = (h,
+   gamma, psi), u_ref = (alpha, sigma) with their time rates and accelerations, and the gain K
+   (:mod:`hvfmu.guidance.tracking_gains`, designed at :meth:`EntryGuidance.create`);
+3. the target ``u* = u_ref - K (z - z_ref)`` (heading error wrapped to +-pi), clamped to
+   alpha in [alpha_min, alpha_max], sigma in [-sigma_max, sigma_max]; load relief: alpha* at
+   most ``alpha_c + (n_max / n_pred - 1) / s_n`` with the load factor predicted ``load_lead``
+   seconds ahead from the sensed one and its rate (low-passed, 0.5 s), and ``s_n = dn/dalpha / n`` the model's
+   relative sensitivity along the reference;
+4. command shaping (:mod:`hvfmu.guidance.command_shaping`) with the reference's rates and
+   accelerations as feed-forward and the rate and acceleration limits the reference was solved
+   with: the commands are C1 with consistent derivatives, and equal the reference's when the
+   flight is on it;
+5. completion: once V <= V_f the mission is complete; the commands then hold the last target.
+
+beta_c = 0 throughout (bank-to-turn). Why this method, its tuning and its limits:
+``docs/guidance.md``.
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hvfmu.aero.database import AeroDatabase
+from hvfmu.dynamics.vehicle import VehicleParams
+from hvfmu.guidance.command_shaping import ShapedCommand, ShapingLimits
+from hvfmu.guidance.linearization import load_sensitivities, speed_indexed_dynamics
+from hvfmu.guidance.problem import ReentryProblem
+from hvfmu.guidance.tracking_gains import TrackingWeights, design_gains
+from hvfmu.parameters import NON_NEGATIVE, POSITIVE, check_fields, ranged, require
+
+INPUT_NAMES = ("h", "V", "gamma", "psi", "load_factor")
+"""The guidance's inputs, vehicle outputs: altitude [m], speed [m/s], flight-path angle and
+heading [rad], load factor [g0]."""
+
+_TABLE_COLUMNS = ("time", "h", "V", "gamma", "psi", "lat", "alpha", "sigma", "alpha_dot",
+                  "sigma_dot", "alpha_ddot", "sigma_ddot")  # fmt: skip
+_PROBLEM = ReentryProblem()
+_LOAD_RATE_FILTER = 0.5
+"""Time constant of the first-order filter on the load factor's rate [s]."""
+
+
+@dataclass(frozen=True)
+class GuidanceParams:
+    """Tuning and limits of the guidance (SI units, radians).
+
+    Weight scales (:class:`~hvfmu.guidance.tracking_gains.TrackingWeights`): altitude [m],
+    flight-path angle, heading, alpha, sigma [rad], terminal factor [1]. Shaping: natural
+    frequency [rad/s] and damping [1] of the command filter. Limits: the reference problem's
+    (alpha in [5, 15] deg, |sigma| <= 60 deg, rates 5 and 10 deg/s, accelerations 2 and
+    5 deg/s^2). ``final_speed``: V_f [m/s], where the mission ends. Load relief: the limit
+    ``load_factor_max`` [g0] and the prediction horizon ``load_lead`` [s].
+    """
+
+    altitude_scale: float = ranged(500.0, POSITIVE)
+    gamma_scale: float = ranged(math.radians(0.3), POSITIVE)
+    heading_scale: float = ranged(math.radians(0.5), POSITIVE)
+    alpha_scale: float = ranged(math.radians(2.0), POSITIVE)
+    sigma_scale: float = ranged(math.radians(10.0), POSITIVE)
+    terminal_factor: float = ranged(1.0, POSITIVE)
+    shaping_frequency: float = ranged(1.0, POSITIVE)
+    shaping_damping: float = ranged(1.0, POSITIVE)
+    final_speed: float = ranged(_PROBLEM.Vf, POSITIVE)
+    load_factor_max: float = ranged(_PROBLEM.load_factor_max, POSITIVE)
+    load_lead: float = ranged(1.0, NON_NEGATIVE)
+    alpha_min: float = _PROBLEM.alpha_min
+    alpha_max: float = _PROBLEM.alpha_max
+    sigma_max: float = ranged(_PROBLEM.sigma_max, POSITIVE)
+    alpha_rate_max: float = ranged(_PROBLEM.alpha_rate_max, POSITIVE)
+    sigma_rate_max: float = ranged(_PROBLEM.sigma_rate_max, POSITIVE)
+    alpha_accel_max: float = ranged(_PROBLEM.alpha_accel_max, POSITIVE)
+    sigma_accel_max: float = ranged(_PROBLEM.sigma_accel_max, POSITIVE)
+    vehicle: VehicleParams = field(default_factory=VehicleParams)
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        require(self.alpha_min < self.alpha_max, self, ("alpha_min", "alpha_max"),
+                "alpha_min must be below alpha_max")
+
+    @property
+    def weights(self) -> TrackingWeights:
+        """The LQR weight scales."""
+        return TrackingWeights(self.altitude_scale, self.gamma_scale, self.heading_scale,
+                               self.alpha_scale, self.sigma_scale, self.terminal_factor)
+
+
+@dataclass(frozen=True)
+class GuidanceSchedule:
+    """The reference on its speed grid and the gains there: ``speeds`` (n,) [m/s] falling,
+    ``states`` (n, 3) h [m], gamma, psi [rad]; ``commands`` (n, 2, 3) alpha and sigma with their
+    time rates and accelerations [rad, rad/s, rad/s^2]; ``gains`` (n, 2, 3) [rad per m, rad per
+    rad]; ``load_sensitivity`` (n,) dn/dalpha / n [1/rad]."""
+
+    speeds: np.ndarray
+    states: np.ndarray
+    commands: np.ndarray
+    gains: np.ndarray
+    load_sensitivity: np.ndarray
+
+    @classmethod
+    def from_table(cls, columns: dict[str, np.ndarray], database: AeroDatabase,
+                   params: GuidanceParams) -> GuidanceSchedule:
+        """The schedule of a trajectory table's columns (``time`` ... ``sigma_ddot``, SI, rad;
+        e.g. ``hvfmu/data/reference_trajectory.csv``), the gains designed on ``database``."""
+        missing = [name for name in _TABLE_COLUMNS if name not in columns]
+        if missing:
+            raise ValueError(f"no column {missing[0]!r}")
+        speeds = np.asarray(columns["V"], dtype=float)
+        states = np.column_stack([columns[n] for n in ("h", "gamma", "psi")])
+        commands = np.stack([np.column_stack([columns[f"{c}{d}"] for d in ("", "_dot", "_ddot")])
+                             for c in ("alpha", "sigma")], axis=1)
+        model = speed_indexed_dynamics(database, params.vehicle)
+        gains = design_gains(model, states, commands[:, :, 0], speeds, columns["lat"],
+                             params.weights)
+        sensitivity = load_sensitivities(model, states, commands[:, :, 0], speeds, columns["lat"])
+        return cls(speeds, states, commands, gains, sensitivity)
+
+    def at(self, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+        """(z_ref (3,), commands (2, 3), K (2, 3), load sensitivity) at ``speed`` [m/s],
+        linearly interpolated, held at the table's ends."""
+        descending = self._descending
+        i = bisect.bisect_left(descending, -speed)
+        i = min(max(i, 1), len(descending) - 1)
+        v0, v1 = self.speeds[i - 1], self.speeds[i]
+        w = min(max((v0 - speed) / (v0 - v1), 0.0), 1.0)
+        mix = lambda a: a[i - 1] + w * (a[i] - a[i - 1])  # noqa: E731
+        return (mix(self.states), mix(self.commands), mix(self.gains),
+                float(mix(self.load_sensitivity)))
+
+    @property
+    def _descending(self) -> list[float]:
+        cached = self.__dict__.get("_negated")
+        if cached is None:
+            cached = (-self.speeds).tolist()
+            object.__setattr__(self, "_negated", cached)
+        return cached
+
+
+class EntryGuidance:
+    """The guidance law of the module docstring, stepped at a fixed communication step."""
+
+    def __init__(self, params: GuidanceParams, schedule: GuidanceSchedule,
+                 navigation: Sequence[float]) -> None:
+        self.params, self.schedule = params, schedule
+        self.progress = math.inf
+        self.complete = False
+        self.load_factor, self.load_rate = navigation[4], 0.0
+        p = params
+        limits = (ShapingLimits(p.alpha_min, p.alpha_max, p.alpha_rate_max, p.alpha_accel_max),
+                  ShapingLimits(-p.sigma_max, p.sigma_max, p.sigma_rate_max, p.sigma_accel_max))
+        self.progress = min(self.progress, navigation[1])
+        _, commands, _, _ = schedule.at(self.progress)
+        self.channels = tuple(
+            ShapedCommand(float(np.clip(commands[i, 0], lim.lower, lim.upper)), lim,
+                          p.shaping_frequency, p.shaping_damping, float(commands[i, 1]))
+            for i, lim in enumerate(limits)
+        )
+
+    def _target(self, navigation: Sequence[float], dt: float
+                ) -> list[tuple[float, float, float]]:
+        """Per command: (target [rad], feed-forward rate [rad/s], acceleration [rad/s^2])."""
+        h, speed, gamma, psi, load_factor = navigation
+        p = self.params
+        if not self.complete:
+            self.progress = min(self.progress, speed)
+            self.complete = speed <= p.final_speed
+        z_ref, commands, gains, sensitivity = self.schedule.at(self.progress)
+        if self.complete:  # hold: no feedback, no feed-forward past the mission's end
+            return [(float(c), 0.0, 0.0) for c in commands[:, 0]]
+        heading = math.remainder(psi - z_ref[2], math.tau)
+        correction = gains @ np.array([h - z_ref[0], gamma - z_ref[1], heading])
+        target = [(float(commands[i, 0] - correction[i]), float(commands[i, 1]),
+                   float(commands[i, 2])) for i in range(2)]
+        raw_rate = (load_factor - self.load_factor) / dt
+        self.load_rate += min(dt / _LOAD_RATE_FILTER, 1.0) * (raw_rate - self.load_rate)
+        self.load_factor = load_factor
+        predicted = load_factor + p.load_lead * self.load_rate
+        if predicted > 0.0 and sensitivity > 0.0:
+            relief = self.channels[0].value + (p.load_factor_max / predicted - 1.0) / sensitivity
+            if relief < target[0][0]:
+                target[0] = (relief, 0.0, 0.0)
+        return target
+
+    def step(self, dt: float, navigation: Sequence[float]) -> tuple[float, ...]:
+        """Advance the commands by ``dt`` [s] from the inputs (:data:`INPUT_NAMES`) at the
+        step's start; returns :meth:`commands` after the step."""
+        for channel, (target, rate, acceleration) in zip(self.channels, self._target(navigation, dt),
+                                                         strict=True):
+            channel.step(target, rate, acceleration, dt)
+        return self.commands()
+
+    def commands(self) -> tuple[float, ...]:
+        """(alpha_c, beta_c, sigma_c, their rates, their accelerations) [rad, rad/s, rad/s^2];
+        the accelerations are those held over the last step."""
+        alpha, sigma = self.channels
+        return (alpha.value, 0.0, sigma.value, alpha.rate, 0.0, sigma.rate,
+                alpha.acceleration, 0.0, sigma.acceleration)
