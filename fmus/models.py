@@ -13,6 +13,7 @@ from pathlib import Path
 from fmus.actuator.variables import FMI3_TABLE as ACTUATOR_FMI3
 from fmus.actuator.variables import TABLE as ACTUATOR
 from fmus.controller.variables import TABLE as CONTROLLER
+from fmus.guidance.variables import TABLE as GUIDANCE
 from fmus.reference.variables import TABLE as REFERENCE
 from fmus.runtime.resources import AERO_DATABASE, REFERENCE_TRAJECTORY
 from fmus.staging import FmuSource
@@ -28,6 +29,9 @@ SOURCES = (
               ((REFERENCE_TRAJECTORY, DATA / "reference_trajectory.csv"),)),
     FmuSource(CONTROLLER, "controller.hv_controller_slave",
               ((AERO_DATABASE, DATA / "aero_database.json"),)),
+    FmuSource(GUIDANCE, "guidance.hv_guidance_slave",
+              ((REFERENCE_TRAJECTORY, DATA / "reference_trajectory.csv"),
+               (AERO_DATABASE, DATA / "aero_database.json"))),
 )  # fmt: skip
 """The FMI 2.0 FMUs (pythonfmu)."""
 

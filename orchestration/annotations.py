@@ -10,10 +10,12 @@ then OSP's:
     <ssc:Annotation type="org.hvfmu.master">
       <hvm:Master xmlns:hvm="urn:org.hvfmu:master:1" stepSize="0.005"
                   algorithm="gauss-seidel" executionOrder="reference controller actuator vehicle"
-                  decimation="1"/>
+                  decimation="1" stopWhen="component.output"/>
     </ssc:Annotation>
 
-  every attribute optional; ``algorithm`` is ``gauss-seidel`` or ``jacobi``;
+  every attribute optional; ``algorithm`` is ``gauss-seidel`` or ``jacobi``; ``stopWhen``
+  names an output (Real, Integer or Boolean) that ends the run, completed, after the first step
+  at which it is non-zero;
 - OMSimulator's: ``type="org.openmodelica"`` holding
   ``oms:Annotations/oms:SimulationInformation/oms:FixedStepMaster stepSize="..."``;
 - OSP's (libcosim): ``type="com.opensimulationplatform"`` holding
@@ -48,6 +50,8 @@ class MasterSettings:
     execution_order: tuple[str, ...] | None = None
     execution_order_origin: str | None = None
     decimation: int | None = None
+    stop_when: str | None = None
+    stop_when_origin: str | None = None
 
 
 def _local_name(element: etree._Element) -> str:
@@ -81,7 +85,8 @@ def _project(annotation: etree._Element, path: Path) -> MasterSettings:
     where = f"{path}:{annotation.sourceline}: ssc:Annotation type='{PROJECT_TYPE}'"
     if master is None:
         raise ScenarioError(f"{where}: no {{{PROJECT_NS}}}Master element")
-    unknown = set(master.attrib) - {"stepSize", "algorithm", "executionOrder", "decimation"}
+    unknown = set(master.attrib) - {"stepSize", "algorithm", "executionOrder", "decimation",
+                                    "stopWhen"}
     if unknown:
         raise ScenarioError(f"{where}: unknown attribute '{sorted(unknown)[0]}'")
     step = master.get("stepSize")
@@ -98,7 +103,8 @@ def _project(annotation: etree._Element, path: Path) -> MasterSettings:
         algorithm=algorithm,
         execution_order=None if order is None else tuple(order.split()),
         execution_order_origin=where,
-        decimation=None if decimation is None else int(decimation))
+        decimation=None if decimation is None else int(decimation),
+        stop_when=master.get("stopWhen"), stop_when_origin=where)
 
 
 def _foreign_step(annotation: etree._Element, path: Path, element_name: str,
@@ -131,5 +137,6 @@ def read_master_settings(root: etree._Element, path: Path) -> MasterSettings:
     for step, source in ((oms_step, "oms:FixedStepMaster"), (osp_step, "osp:FixedStepAlgorithm")):
         if step is not None:
             return MasterSettings(step, source, project.algorithm, project.execution_order,
-                                  project.execution_order_origin, project.decimation)
+                                  project.execution_order_origin, project.decimation,
+                                  project.stop_when, project.stop_when_origin)
     return project

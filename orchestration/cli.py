@@ -131,6 +131,7 @@ def _summary(system: CoupledSystem, scenario: Path, outcome: RunOutcome, wall_ti
             "clock": clock,
             "execution_order": list(system.execution_order),
             "decimation": system.decimation,
+            "stop_when": None if system.stop_when is None else ".".join(system.stop_when),
             "sets": list(sets),
             "parameters": {f"{v.component}.{v.variable.name}": v.value
                            for v in system.start_values},

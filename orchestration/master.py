@@ -22,7 +22,9 @@ nanoseconds). A run:
    OMSimulator have); a Gauss-Seidel connection from a later to an earlier component in the
    order has the same one-step delay as Jacobi;
 4. after each step every Real output must be finite; results are recorded at every
-   ``decimation``-th step and at the last step.
+   ``decimation``-th step and at the last step;
+5. with a stop condition (``CoupledSystem.stop_when``, the ``stopWhen`` annotation) the run
+   ends, completed, after the first step at which that output is non-zero (recorded).
 
 A component that rejects its set-up, by logging an error or returning an error status before
 the first step (FMI 2.0 lets ``fmi2ExitInitializationMode`` report out-of-range parameters only
@@ -101,6 +103,8 @@ class RunOutcome:
     steps_completed: int
     planned_steps: int
     results: Results
+    stopped_by: str | None = None
+    """The stop condition's ``component.output`` when it ended the run, else None."""
 
 
 class Master:
@@ -126,6 +130,10 @@ class Master:
         self._rows = 0
         self._snapshot_step = -1
         self._recorded_step = -1
+        self._stopped = False
+        self._stop_slot = None if system.stop_when is None else next(
+            s for s in self._stores.slots
+            if (s.component, s.variable.name) == tuple(system.stop_when))
         self._allocate()
 
     def _recorded_slots(self, record: Sequence[str] | None) -> list[OutputSlot]:
@@ -309,6 +317,12 @@ class Master:
                 started()
             self._record(0)
             done = self._loop(progress, stop)
+            if self._stopped:
+                name = ".".join(self.system.stop_when)
+                outcome = self.outcome("completed", f"stopped by {name} at t = "
+                                       f"{self._t(done)!r} s")
+                outcome.stopped_by = name
+                return outcome
             if done < self.planned_steps:
                 status, message = "interrupted", f"interrupted at t = {self._t(done)!r} s"
         except FMICallException as exc:
@@ -372,6 +386,9 @@ class Master:
         jacobi = system.algorithm == "jacobi"
         keep_snapshot = decimation > 1
         report_every = max(1, min(1000, steps // 200))
+        condition = self._stop_slot
+        if condition is not None:
+            flag, flag_index = self._stores.array(condition.store), condition.index
         for k in range(steps):
             self._step = k
             t, h = times[k], sizes[k]
@@ -400,6 +417,10 @@ class Master:
             self._current = None
             done = k + 1
             self._check_finite(times[done])
+            if condition is not None and flag[flag_index] != 0:
+                self._stopped = True
+                self._record(done)
+                return done
             if done % decimation == 0 or done == steps:
                 self._record(done)
             elif keep_snapshot:

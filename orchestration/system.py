@@ -108,6 +108,8 @@ class CoupledSystem:
     execution_order: tuple[str, ...]
     decimation: int
     propagation: PropagationPlan = field(repr=False)
+    stop_when: tuple[str, str] | None = None
+    """(component, output) whose first non-zero value after a step ends the run, or None."""
 
     def component(self, name: str) -> Component:
         return next(c for c in self.components if c.name == name)
@@ -374,4 +376,18 @@ def bind_system(scenario: Scenario, work_dir: Path,
     plan = plan_propagation(feedthrough, edges, order, str(scenario.ssd_path))
     return CoupledSystem(scenario.name, scenario.ssd_path, tuple(components.values()), links,
                          tuple(final.values()), scenario.start_time, stop, step, step_source,
-                         algorithm, order, decimation, plan)
+                         algorithm, order, decimation, plan, _stop_when(scenario, components))
+
+
+def _stop_when(scenario: Scenario, components: dict[str, Component]) -> tuple[str, str] | None:
+    """The annotation's ``stopWhen`` as (component, output), checked against the FMUs."""
+    name, where = scenario.master.stop_when, scenario.master.stop_when_origin
+    if name is None:
+        return None
+    component, _, variable = name.partition(".")
+    outputs = {v.name: v for v in components[component].outputs} if component in components \
+        else {}
+    if variable not in outputs or outputs[variable].type not in ("Real", "Integer", "Boolean"):
+        raise ScenarioError(f"{where}: stopWhen '{name}' is not a Real, Integer or Boolean "
+                            "output of a component")
+    return component, variable

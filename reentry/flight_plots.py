@@ -31,7 +31,7 @@ from matplotlib.figure import Figure
 from hvfmu.actuators import FIN_NAMES
 from hvfmu.guidance.problem import ReentryProblem
 from hvfmu.guidance.reference import DEFAULT_TABLE
-from reentry.flight_results import ANGLES, FINS, FlightRecord
+from reentry.flight_results import ANGLES, FINS, FlightRecord, Mission
 
 Runs = Mapping[str, FlightRecord]
 
@@ -95,9 +95,11 @@ class ReferenceTable:
 
     @classmethod
     def for_run(cls, parameters: Mapping[str, object]) -> ReferenceTable | None:
-        """The table of a run (its ``reference.trajectory`` when that is an existing path, else
-        the packaged default), or None when there is none to read."""
-        given = Path(str(parameters.get("reference.trajectory", "")))
+        """The table of a run (its ``reference.trajectory`` or ``guidance.trajectory`` when
+        that is an existing path, else the packaged default), or None when there is none to
+        read."""
+        given = Path(str(parameters.get("reference.trajectory",
+                                        parameters.get("guidance.trajectory", ""))))
         path = given if given.is_absolute() and given.is_file() else DEFAULT_TABLE
         if not path.is_file():
             return None
@@ -105,6 +107,18 @@ class ReferenceTable:
             return cls.load(path, float(parameters.get("reference.time_shift", 0.0)))
         except (OSError, ValueError, KeyError, StopIteration):
             return None
+
+    def mission(self, final_speed: object = None) -> Mission | None:
+        """The mission the table defines: its last row's state at ``final_speed`` [m/s]
+        (default: the last row's speed) and its path limits; None without those columns."""
+        try:
+            end = {name: float(self.columns[name][-1]) for name in ("V", "h", "gamma", "psi")}
+        except KeyError:
+            return None
+        speed = end["V"] if final_speed is None else float(final_speed)
+        limits = self.limits
+        return Mission(speed, end["h"], end["gamma"], end["psi"], limits.qbar,
+                       limits.load_factor, limits.heat_flux)
 
 
 def _thin(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -17,7 +17,11 @@ Metrics (angles in deg, as a flight engineer reads them):
 - the controller's residual norm [rad/s^2] (RMS and peak), the peaks of dynamic pressure [Pa],
   load factor [g] and heat flux [W/m^2], the final flight state, and the first time the vehicle
   left the aerodynamic database's Mach, alpha or beta range (past it the tables are held at
-  their edges, so the flight is no longer meaningful).
+  their edges, so the flight is no longer meaningful);
+- against the mission (:class:`Mission`: the reference's terminal state and path limits): each
+  peak as a fraction of its limit, and the terminal errors of altitude [m], flight-path angle and
+  heading [deg] where the speed first falls to V_f (linear interpolation between the two samples
+  around it; ``reached`` false and no errors when it never does).
 
 The RMS, peak and chattering formulas are the harness's own (:class:`hvfmu.closed_loop.
 FlightResult`), applied to the recorded columns: one implementation for both.
@@ -102,6 +106,47 @@ class FlightRecord:
 
 
 @dataclass(frozen=True)
+class Mission:
+    """What a flight must achieve: the terminal state at the final speed ``final_speed`` [m/s]
+    (altitude [m], flight-path angle and heading [rad]) and the path limits (dynamic pressure
+    [Pa], load factor [g], heat flux [W/m^2])."""
+
+    final_speed: float
+    altitude: float
+    gamma: float
+    heading: float
+    qbar_max: float
+    load_factor_max: float
+    heat_flux_max: float
+
+    def peak_fractions(self, peaks: Mapping[str, float]) -> dict[str, float]:
+        """Each peak of :func:`flight_metrics`' ``peak`` divided by its limit [1]."""
+        limits = {"qbar_Pa": self.qbar_max, "load_factor_g": self.load_factor_max,
+                  "heat_flux_W_per_m2": self.heat_flux_max}
+        return {name: value / limits[name] for name, value in peaks.items()}
+
+    def terminal(self, record: FlightRecord) -> dict | None:
+        """The terminal errors where the speed first falls to :attr:`final_speed` (None when
+        the record lacks altitude, speed, flight-path angle or heading)."""
+        names = ("h", "V", "gamma", "psi")
+        if not all(name in record.trajectory for name in names):
+            return None
+        h, speed, gamma, psi = (record.trajectory[name] for name in names)
+        out: dict[str, object] = {"final_speed_m_per_s": self.final_speed}
+        below = np.flatnonzero(speed <= self.final_speed)
+        if len(below) == 0 or below[0] == 0:
+            return {**out, "reached": False}
+        k = int(below[0])
+        w = (speed[k - 1] - self.final_speed) / (speed[k - 1] - speed[k])
+        at = lambda x: float(x[k - 1] + w * (x[k] - x[k - 1]))  # noqa: E731
+        heading = math.remainder(at(psi) - self.heading, math.tau)
+        return {**out, "reached": True, "time_s": at(record.time),
+                "h_error_m": at(h) - self.altitude,
+                "gamma_error_deg": math.degrees(at(gamma) - self.gamma),
+                "psi_error_deg": math.degrees(heading)}
+
+
+@dataclass(frozen=True)
 class _HarnessMetrics:
     """The fields :class:`~hvfmu.closed_loop.FlightResult`'s metric methods read, so that its
     definitions of RMS, peak and chattering serve the recorded columns too."""
@@ -173,7 +218,7 @@ def _window_metrics(metrics: _HarnessMetrics, start: float) -> dict | None:
 
 
 def flight_metrics(record: FlightRecord, fault_time: float | None = None,
-                   envelope: Envelope | None = None) -> dict:
+                   envelope: Envelope | None = None, mission: Mission | None = None) -> dict:
     """The metrics of the module docstring as a JSON-ready dict."""
     metrics = _HarnessMetrics(record.time, record.errors, record.fin_commands)
     start = float(record.time[0])
@@ -198,6 +243,9 @@ def flight_metrics(record: FlightRecord, fault_time: float | None = None,
                                        ("lon", "deg", math.degrees), ("lat", "deg", math.degrees))
              if name in record.trajectory}  # fmt: skip
     out["final"] = final
+    if mission is not None:
+        out["peak_fraction_of_limit"] = mission.peak_fractions(peaks)
+        out["terminal"] = mission.terminal(record)
     if envelope is not None:
         out["left_envelope_at_s"] = envelope.first_exit(record)
     out["missing"] = list(record.missing)

@@ -14,6 +14,9 @@ from orchestration.results import Results
 from reentry.flight_plots import ReferenceTable, write_plots
 from reentry.flight_results import Envelope, FlightRecord, fault_onset, flight_metrics
 
+GUIDANCE_FINAL_SPEED = "guidance.final_speed"
+"""A guided run's final speed (the guidance's parameter); otherwise the reference's last."""
+
 
 def write_flight_products(result_dir: Path, results: Results, summary: dict) -> dict:
     """Write ``result_dir``/*.png and return ``{"flight": metrics, "plots": [file names]}``."""
@@ -24,9 +27,11 @@ def write_flight_products(result_dir: Path, results: Results, summary: dict) -> 
         envelope = Envelope.of_database()
     except (OSError, ValueError):  # no readable database: the metric is left out, not the run
         envelope = None
-    metrics = flight_metrics(record, fault_time, envelope)
+    reference = ReferenceTable.for_run(parameters)
+    mission = None if reference is None else reference.mission(
+        parameters.get(GUIDANCE_FINAL_SPEED))
+    metrics = flight_metrics(record, fault_time, envelope, mission)
     title = f"{summary.get('name', 'flight')}: {parameters.get('controller.law', '')} " \
             f"({summary.get('status', '')})"
-    reference = ReferenceTable.for_run(parameters)
     plots = write_plots(Path(result_dir), {"": record}, fault_time, reference, title)
     return {"flight": metrics, "plots": plots}

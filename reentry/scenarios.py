@@ -35,6 +35,8 @@ from pathlib import Path
 
 from lxml import etree
 
+from fmus.guidance.variables import COMPLETE
+from fmus.guidance.variables import TABLE as GUIDANCE_TABLE
 from fmus.models import all_sources
 from fmus.reference.variables import TABLE as REFERENCE_TABLE
 from fmus.runtime.units import UNITS
@@ -54,6 +56,23 @@ COMPONENTS = {"reference": "HvReference", "controller": "HvController",
               "actuator": "HvActuator", "vehicle": "HvVehicle"}
 """Component name -> default model identifier, in the master's execution order."""
 
+GUIDED = ("reference", "guidance", GUIDANCE_TABLE.model_identifier)
+"""A guided scenario's one swap: (the component replaced, its replacement, the replacement's
+model): the guidance FMU in place of the reference, first in the order, the same nine commands
+out, the vehicle's navigation in."""
+
+GUIDED_COMPONENTS = {GUIDED[1] if name == GUIDED[0] else name: GUIDED[2] if name == GUIDED[0]
+                     else model for name, model in COMPONENTS.items()}
+"""The components of a guided scenario, in the master's execution order."""
+
+STOP_WHEN = f"{GUIDED[1]}.{COMPLETE}"
+"""A guided scenario's stop condition (the master's ``stopWhen`` annotation): the mission ends
+when the guidance says so (V = V_f)."""
+
+GUIDED_STOP_MARGIN = 1.2
+"""A guided scenario's stop time: the reference's duration times this; the stop condition ends
+the flight before (a flight that has not reached V_f by then ends there)."""
+
 SYSTEM = ("reentry", "Hypersonic reentry attitude control loop: reference commands, controller, "
           "fin actuators, vehicle")
 STEP_SIZE = ControllerParams().dt
@@ -61,6 +80,7 @@ STEP_SIZE = ControllerParams().dt
 
 BOUND = {
     "reference": (),
+    "guidance": (),
     "controller": ("varpi", "dt", "nominal_Ixx", "nominal_Iyy", "nominal_Izz", "nominal_Ixy",
                    "nominal_Ixz", "nominal_Iyz", "nominal_S_ref", "nominal_L_ref", "law", "k1",
                    "k2", "k3", "k4", "lpf_cutoff"),
@@ -84,7 +104,7 @@ NAMESPACES = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
               "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations"}
 _MASTER_NS = "urn:org.hvfmu:master:1"
 _FMU_TYPE = "application/x-fmu-sharedlibrary"
-_KEYS = {"description", "base", "law", "gain_scale", "set", "models"}
+_KEYS = {"description", "base", "law", "gain_scale", "set", "models", "guided"}
 
 
 class ScenarioDefinitionError(ValueError):
@@ -94,16 +114,28 @@ class ScenarioDefinitionError(ValueError):
 @dataclass(frozen=True)
 class Scenario:
     """A resolved scenario: its name, description, the values it binds beyond the paper's
-    (``component.variable`` -> value) and its models (component -> model identifier)."""
+    (``component.variable`` -> value), its models (component -> model identifier) and whether
+    the guidance flies it (:data:`GUIDED`)."""
 
     name: str
     description: str
     values: Mapping[str, Value] = field(default_factory=dict)
     models: Mapping[str, str] = field(default_factory=dict)
+    guided: bool = False
+
+    @property
+    def components(self) -> dict[str, str]:
+        """Component name -> default model identifier, in the master's execution order."""
+        return GUIDED_COMPONENTS if self.guided else COMPONENTS
+
+    @property
+    def commander(self) -> str:
+        """The component the controller's nine commands come from."""
+        return GUIDED[1] if self.guided else GUIDED[0]
 
     def model(self, component: str) -> str:
         """The model identifier of ``component``."""
-        return self.models.get(component, COMPONENTS[component])
+        return self.models.get(component, self.components[component])
 
     def table(self, component: str) -> VariableTable:
         """The variable table of ``component``'s model."""
@@ -150,6 +182,9 @@ def _resolve(name: str, entries: Mapping[str, Mapping], seen: tuple[str, ...] = 
     base = _resolve(entry["base"], entries, (*seen, name)) if "base" in entry else None
     values = dict(base.values) if base else {}
     models = dict(base.models) if base else {}
+    guided = entry.get("guided", base.guided if base else False)
+    if type(guided) is not bool:
+        raise ScenarioDefinitionError(f"scenario {name}: guided = {guided!r} is not a Boolean")
     if "law" in entry:
         law = law_named(entry["law"])
         scale = float(entry.get("gain_scale", 1.0))
@@ -157,11 +192,15 @@ def _resolve(name: str, entries: Mapping[str, Mapping], seen: tuple[str, ...] = 
         values.update({f"controller.{k}": scale * v for k, v in law.paper_gains._asdict().items()})
     values.update(entry.get("set", {}))
     models.update(entry.get("models", {}))
+    components = GUIDED_COMPONENTS if guided else COMPONENTS
     for component, model in models.items():
-        if component not in COMPONENTS or model not in MODELS:
+        if component not in components or model not in MODELS:
             raise ScenarioDefinitionError(f"scenario {name}: no component {component!r} or "
                                           f"model {model!r}")
-    return Scenario(name, entry["description"], values, models)
+    for key in values:
+        if key.split(".", 1)[0] not in components:
+            raise ScenarioDefinitionError(f"scenario {name}: {key}: no such component")
+    return Scenario(name, entry["description"], values, models, guided)
 
 
 @dataclass(frozen=True)
@@ -195,29 +234,34 @@ def scenario_names() -> tuple[str, ...]:
     return Catalogue.load().names
 
 
-def source_of(component: str, name: str) -> tuple[str, str]:
-    """The (component, output) that feeds input ``name`` of ``component``: the contract's wiring."""
+def source_of(component: str, name: str, commander: str = GUIDED[0]) -> tuple[str, str]:
+    """The (component, output) that feeds input ``name`` of ``component``: the contract's wiring
+    (the controller's commands from ``commander``: the reference, or the guidance)."""
     if component == "vehicle":  # the airframe sees the effective fins
         return "actuator", name.replace("delta_", "delta_eff_")
     if component == "actuator":
         return "controller", name
     if component == "controller":
         if name in {v.name for v in REFERENCE_TABLE.of("output")}:
-            return "reference", name
+            return commander, name
         return ("actuator" if name.startswith("delta_") else "vehicle"), name
+    if component == GUIDED[1]:  # navigation
+        return "vehicle", name
     raise KeyError(f"component {component!r} has no inputs in the contract")
 
 
 def connections(scenario: Scenario) -> list[tuple[str, str, str, str]]:
     """(start component, output, end component, input): every input of every component, in
     component order and then the input's declaration order (the order the master sets them)."""
-    return [(*source_of(component, v.name), component, v.name)
-            for component in COMPONENTS for v in scenario.table(component).of("input")]
+    return [(*source_of(component, v.name, scenario.commander), component, v.name)
+            for component in scenario.components for v in scenario.table(component).of("input")]
 
 
-def stop_time() -> float:
-    """The packaged reference trajectory's duration [s] (what every scenario flies)."""
-    return float(json.loads(DEFAULT_TABLE.with_suffix(".json").read_text())["final_time"])
+def stop_time(scenario: Scenario | None = None) -> float:
+    """A scenario's stop time [s]: the packaged reference trajectory's duration, times
+    :data:`GUIDED_STOP_MARGIN` for a guided one (its stop condition ends it at V_f)."""
+    duration = float(json.loads(DEFAULT_TABLE.with_suffix(".json").read_text())["final_time"])
+    return duration * GUIDED_STOP_MARGIN if scenario is not None and scenario.guided else duration
 
 
 def _q(prefix: str, name: str) -> str:
@@ -283,7 +327,7 @@ def system_structure(scenario: Scenario) -> bytes:
     system = etree.SubElement(root, _q("ssd", "System"), name=SYSTEM[0], description=SYSTEM[1])
     elements = etree.SubElement(system, _q("ssd", "Elements"))
     units: set[str] = set()
-    for component in COMPONENTS:
+    for component in scenario.components:
         table, bound = scenario.table(component), scenario.parameters(component)
         element = etree.SubElement(elements, _q("ssd", "Component"), name=component,
                                    source=f"resources/{scenario.model(component)}.fmu",
@@ -302,12 +346,14 @@ def system_structure(scenario: Scenario) -> bytes:
                          startConnector=output, endElement=end, endConnector=name)
     _unit_elements(root, "ssd", units)
     experiment = etree.SubElement(root, _q("ssd", "DefaultExperiment"), startTime="0",
-                                  stopTime=repr(stop_time()))
+                                  stopTime=repr(stop_time(scenario)))
     annotations = etree.SubElement(experiment, _q("ssd", "Annotations"))
     ours = etree.SubElement(annotations, _q("ssc", "Annotation"), type="org.hvfmu.master")
-    etree.SubElement(ours, f"{{{_MASTER_NS}}}Master", nsmap={"hvm": _MASTER_NS},
-                     stepSize=repr(STEP_SIZE), algorithm="gauss-seidel",
-                     executionOrder=" ".join(COMPONENTS))
+    master = etree.SubElement(ours, f"{{{_MASTER_NS}}}Master", nsmap={"hvm": _MASTER_NS},
+                              stepSize=repr(STEP_SIZE), algorithm="gauss-seidel",
+                              executionOrder=" ".join(scenario.components))
+    if scenario.guided:
+        master.set("stopWhen", STOP_WHEN)
     osp = etree.SubElement(annotations, _q("ssc", "Annotation"), type="com.opensimulationplatform")
     algorithm = etree.SubElement(osp, _q("osp", "Algorithm"))
     etree.SubElement(algorithm, _q("osp", "FixedStepAlgorithm"), baseStepSize=repr(STEP_SIZE))
@@ -317,7 +363,7 @@ def system_structure(scenario: Scenario) -> bytes:
 def sources(scenario: Scenario) -> dict[str, bytes]:
     """The scenario's SSP source files by archive member name."""
     files = {"SystemStructure.ssd": system_structure(scenario)}
-    for component in COMPONENTS:
+    for component in scenario.components:
         if scenario.parameters(component):
             files[f"{component}.ssv"] = parameter_set(scenario, component)
     return files
@@ -325,7 +371,7 @@ def sources(scenario: Scenario) -> dict[str, bytes]:
 
 def used_models(scenario: Scenario) -> list[str]:
     """The model identifiers the scenario's components use."""
-    return [scenario.model(component) for component in COMPONENTS]
+    return [scenario.model(component) for component in scenario.components]
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -29,7 +29,8 @@ from __future__ import annotations
 import bisect
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -38,15 +39,19 @@ from hvfmu.dynamics.vehicle import VehicleParams
 from hvfmu.guidance.command_shaping import ShapedCommand, ShapingLimits
 from hvfmu.guidance.linearization import load_sensitivities, speed_indexed_dynamics
 from hvfmu.guidance.problem import ReentryProblem
+from hvfmu.guidance.reference import DEFAULT_TABLE, read_table
 from hvfmu.guidance.tracking_gains import TrackingWeights, design_gains
-from hvfmu.parameters import NON_NEGATIVE, POSITIVE, check_fields, ranged, require
+from hvfmu.parameters import NON_NEGATIVE, POSITIVE, ParameterError, check_fields, ranged, require
 
 INPUT_NAMES = ("h", "V", "gamma", "psi", "load_factor")
 """The guidance's inputs, vehicle outputs: altitude [m], speed [m/s], flight-path angle and
 heading [rad], load factor [g0]."""
 
-_TABLE_COLUMNS = ("time", "h", "V", "gamma", "psi", "lat", "alpha", "sigma", "alpha_dot",
-                  "sigma_dot", "alpha_ddot", "sigma_ddot")  # fmt: skip
+_TABLE_COLUMNS = ("h", "V", "gamma", "psi", "lat", "alpha", "sigma", "alpha_dot", "sigma_dot",
+                  "alpha_ddot", "sigma_ddot")  # fmt: skip
+DESIGN_STRIDE = 4
+"""The gains are designed on every 4th point of the reference's 0.1 s grid (at most about 7 m/s
+of speed apart) and interpolated in speed between them: a quarter of the set-up time."""
 _PROBLEM = ReentryProblem()
 _LOAD_RATE_FILTER = 0.5
 """Time constant of the first-order filter on the load factor's rate [s]."""
@@ -82,7 +87,6 @@ class GuidanceParams:
     sigma_rate_max: float = ranged(_PROBLEM.sigma_rate_max, POSITIVE)
     alpha_accel_max: float = ranged(_PROBLEM.alpha_accel_max, POSITIVE)
     sigma_accel_max: float = ranged(_PROBLEM.sigma_accel_max, POSITIVE)
-    vehicle: VehicleParams = field(default_factory=VehicleParams)
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -110,21 +114,28 @@ class GuidanceSchedule:
     load_sensitivity: np.ndarray
 
     @classmethod
-    def from_table(cls, columns: dict[str, np.ndarray], database: AeroDatabase,
-                   params: GuidanceParams) -> GuidanceSchedule:
-        """The schedule of a trajectory table's columns (``time`` ... ``sigma_ddot``, SI, rad;
-        e.g. ``hvfmu/data/reference_trajectory.csv``), the gains designed on ``database``."""
-        missing = [name for name in _TABLE_COLUMNS if name not in columns]
-        if missing:
-            raise ValueError(f"no column {missing[0]!r}")
+    def load(cls, path: str | Path | None, database: AeroDatabase, params: GuidanceParams,
+             vehicle: VehicleParams | None = None) -> GuidanceSchedule:
+        """The schedule of a trajectory table (default: the packaged reference), the gains
+        designed for ``vehicle`` (default: the paper's) on ``database``; a table that cannot be
+        read, or whose speed does not fall strictly, is a
+        :class:`~hvfmu.parameters.ParameterError` of ``trajectory``."""
+        columns = read_table(path, _TABLE_COLUMNS)
         speeds = np.asarray(columns["V"], dtype=float)
+        if np.any(np.diff(speeds) >= 0.0):
+            raise ParameterError("trajectory", str(path or DEFAULT_TABLE), "the speed must fall "
+                                 "strictly along the trajectory (the guidance is indexed by it)")
         states = np.column_stack([columns[n] for n in ("h", "gamma", "psi")])
         commands = np.stack([np.column_stack([columns[f"{c}{d}"] for d in ("", "_dot", "_ddot")])
                              for c in ("alpha", "sigma")], axis=1)
-        model = speed_indexed_dynamics(database, params.vehicle)
-        gains = design_gains(model, states, commands[:, :, 0], speeds, columns["lat"],
-                             params.weights)
-        sensitivity = load_sensitivities(model, states, commands[:, :, 0], speeds, columns["lat"])
+        model = speed_indexed_dynamics(database, vehicle)
+        # the design on every DESIGN_STRIDE-th point (and the last), interpolated in speed
+        rows = np.unique(np.r_[np.arange(0, len(speeds), DESIGN_STRIDE), len(speeds) - 1])
+        design = (states[rows], commands[rows, :, 0], speeds[rows], columns["lat"][rows])
+        coarse = design_gains(model, *design, params.weights)
+        gains = np.stack([np.interp(-speeds, -speeds[rows], coarse[:, i, j])
+                          for i in range(2) for j in range(3)], axis=1).reshape(-1, 2, 3)
+        sensitivity = np.interp(-speeds, -speeds[rows], load_sensitivities(model, *design))
         return cls(speeds, states, commands, gains, sensitivity)
 
     def at(self, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
@@ -151,16 +162,17 @@ class GuidanceSchedule:
 class EntryGuidance:
     """The guidance law of the module docstring, stepped at a fixed communication step."""
 
-    def __init__(self, params: GuidanceParams, schedule: GuidanceSchedule,
-                 navigation: Sequence[float]) -> None:
+    def __init__(self, params: GuidanceParams, schedule: GuidanceSchedule) -> None:
+        """Start on the reference's first point (the commands of its start); the first step
+        moves to the speed the vehicle has."""
         self.params, self.schedule = params, schedule
         self.progress = math.inf
         self.complete = False
-        self.load_factor, self.load_rate = navigation[4], 0.0
+        self.load_factor: float | None = None
+        self.load_rate = 0.0
         p = params
         limits = (ShapingLimits(p.alpha_min, p.alpha_max, p.alpha_rate_max, p.alpha_accel_max),
                   ShapingLimits(-p.sigma_max, p.sigma_max, p.sigma_rate_max, p.sigma_accel_max))
-        self.progress = min(self.progress, navigation[1])
         _, commands, _, _ = schedule.at(self.progress)
         self.channels = tuple(
             ShapedCommand(float(np.clip(commands[i, 0], lim.lower, lim.upper)), lim,
@@ -183,8 +195,9 @@ class EntryGuidance:
         correction = gains @ np.array([h - z_ref[0], gamma - z_ref[1], heading])
         target = [(float(commands[i, 0] - correction[i]), float(commands[i, 1]),
                    float(commands[i, 2])) for i in range(2)]
-        raw_rate = (load_factor - self.load_factor) / dt
-        self.load_rate += min(dt / _LOAD_RATE_FILTER, 1.0) * (raw_rate - self.load_rate)
+        if self.load_factor is not None:
+            raw_rate = (load_factor - self.load_factor) / dt
+            self.load_rate += min(dt / _LOAD_RATE_FILTER, 1.0) * (raw_rate - self.load_rate)
         self.load_factor = load_factor
         predicted = load_factor + p.load_lead * self.load_rate
         if predicted > 0.0 and sensitivity > 0.0:

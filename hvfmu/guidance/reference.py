@@ -96,21 +96,14 @@ class ReferenceTrajectory:
         """Read a trajectory CSV (columns named in its header; default: the packaged solution).
         A file that cannot be read or lacks a column, or a non-finite ``time_shift``, is a
         :class:`~hvfmu.parameters.ParameterError` of ``trajectory`` or ``time_shift``."""
-        source = Path(DEFAULT_TABLE if path is None else path)
         if not math.isfinite(time_shift):
             raise ParameterError("time_shift", time_shift, "must be finite")
+        columns = read_table(path, _COLUMNS)
         try:
-            rows = list(csv.reader(source.read_text().splitlines()))
-            header, body = rows[0], np.array(rows[1:], dtype=float)
-            columns = {name: body[:, i] for i, name in enumerate(header)}
-            missing = [n for n in ("time", *_COLUMNS) if n not in columns]
-            if missing:
-                raise ValueError(f"no column {missing[0]!r}")
             return cls.from_arrays(columns["time"], columns, time_shift)
-        except (OSError, IndexError, ValueError) as exc:
-            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
-            raise ParameterError("trajectory", str(source), f"not a trajectory table: "
-                                 f"{' '.join(reason.split())}") from None
+        except ValueError as exc:
+            raise ParameterError("trajectory", str(Path(DEFAULT_TABLE if path is None else path)),
+                                 f"not a trajectory table: {exc}") from None
 
     @property
     def duration(self) -> float:
@@ -136,6 +129,25 @@ class ReferenceTrajectory:
         sigma_dot = s1 + x * (2.0 * s2 + x * (3.0 * s3 + x * (4.0 * s4 + x * 5.0 * s5)))
         sigma_ddot = 2.0 * s2 + x * (6.0 * s3 + x * (12.0 * s4 + x * 20.0 * s5))
         return (alpha, 0.0, sigma, alpha_dot, 0.0, sigma_dot, alpha_ddot, 0.0, sigma_ddot)
+
+
+def read_table(path: str | Path | None, required: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """The columns of a trajectory CSV by header name (default: the packaged solution), which
+    must hold ``time`` and ``required``; any failure is a
+    :class:`~hvfmu.parameters.ParameterError` of ``trajectory``."""
+    source = Path(DEFAULT_TABLE if path is None else path)
+    try:
+        rows = list(csv.reader(source.read_text().splitlines()))
+        header, body = rows[0], np.array(rows[1:], dtype=float)
+        columns = {name: body[:, i] for i, name in enumerate(header)}
+        missing = [n for n in ("time", *required) if n not in columns]
+        if missing:
+            raise ValueError(f"no column {missing[0]!r}")
+        return columns
+    except (OSError, IndexError, ValueError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        raise ParameterError("trajectory", str(source), f"not a trajectory table: "
+                             f"{' '.join(reason.split())}") from None
 
 
 def _derivative_names(name: str) -> tuple[str, str, str]:
