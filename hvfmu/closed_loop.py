@@ -4,7 +4,8 @@ The loop is the monolithic baseline the co-simulation is measured against. It st
 in the co-simulation's Gauss-Seidel order, each ``doStep`` from t_k to t_k+1 using the inputs
 available at that moment:
 
-1. reference: its outputs become the commands at t_k+1;
+1. reference: its outputs become the commands at t_k+1 (a guidance, :class:`Guidance`, steps
+   from the vehicle's outputs at t_k instead);
 2. controller: measurements are the vehicle's outputs and the actuators' measured fin positions at
    t_k; the reference is the one just advanced, at t_k+1; its output is the fin command at t_k+1;
 3. actuator bank: advances over [t_k, t_k+1] with that command held;
@@ -15,7 +16,8 @@ t_k (row 0: the outputs after initialisation; the controller's commands there ar
 errors are the true attitude at t_k minus the commands at t_k. The flight stops, with
 ``completed = False`` and a message naming the time and the quantity, when the vehicle leaves the
 aerodynamic database's Mach, alpha or beta range or a value becomes non-finite; the arrays then end
-with the offending sample.
+with the offending sample. A guided flight ends, completed, after the step at which the guidance
+reports its mission complete (the co-simulation's stop condition).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -30,11 +33,27 @@ from hvfmu.actuators import ActuatorBank
 from hvfmu.aero.database import AeroDatabase
 from hvfmu.control.controller import MEASUREMENT_NAMES, AttitudeController
 from hvfmu.dynamics.vehicle import OUTPUT_NAMES, STATE_NAMES, Vehicle
+from hvfmu.guidance.entry_guidance import INPUT_NAMES as GUIDANCE_INPUTS
 
 Reference = Callable[[float], Sequence[float]]
 """Commands at a time [s]: alpha_c, beta_c, sigma_c [rad], their rates [rad/s] and accelerations
 [rad/s^2] (e.g. :meth:`hvfmu.guidance.reference.ReferenceTrajectory.evaluate`)."""
 
+
+
+class Guidance(Protocol):
+    """A command source closing the loop (:class:`hvfmu.guidance.entry_guidance.EntryGuidance`):
+    ``commands()`` the nine commands now, ``step(dt, inputs)`` advances by dt [s] from the
+    vehicle's outputs :data:`~hvfmu.guidance.entry_guidance.INPUT_NAMES` and returns them,
+    ``complete`` whether the mission has ended."""
+
+    complete: bool
+
+    def commands(self) -> Sequence[float]: ...
+    def step(self, dt: float, inputs: Sequence[float]) -> Sequence[float]: ...
+
+
+_GUIDANCE_INPUTS = [OUTPUT_NAMES.index(n) for n in GUIDANCE_INPUTS]
 _FROM_OUTPUTS = [OUTPUT_NAMES.index(n) for n in MEASUREMENT_NAMES if not n.startswith("delta")]
 _FROM_FINS = [i for i, n in enumerate(MEASUREMENT_NAMES) if n.startswith("delta")]
 _FROM_VEHICLE = [i for i, n in enumerate(MEASUREMENT_NAMES) if not n.startswith("delta")]
@@ -89,11 +108,13 @@ def fly(
     vehicle: Vehicle,
     actuators: ActuatorBank,
     controller: AttitudeController,
-    reference: Reference,
+    reference: Reference | Guidance,
     duration: float,
     dt: float = 0.005,
 ) -> FlightResult:
-    """Fly the closed loop for ``duration`` [s] at step ``dt`` [s] from the components' state."""
+    """Fly the closed loop for ``duration`` [s] at step ``dt`` [s] from the components' state
+    (a guided flight ends earlier when its mission is complete)."""
+    guided = not callable(reference)
     steps = round(duration / dt)
     envelope = _Envelope(vehicle.database)
     n = steps + 1
@@ -106,12 +127,13 @@ def fly(
     measurements = np.empty(len(MEASUREMENT_NAMES))
 
     state[0], outputs[0] = vehicle.state, vehicle.outputs
-    commands[0] = reference(time[0])
+    commands[0] = reference.commands() if guided else reference(time[0])
     fin_positions[0], fin_effective[0] = actuators.position, actuators.effective
     last, message = steps, f"completed {duration:g} s"
     for k in range(steps):
         t = time[k]
-        commands[k + 1] = reference(time[k + 1])
+        commands[k + 1] = (reference.step(dt, vehicle.outputs[_GUIDANCE_INPUTS]) if guided
+                           else reference(time[k + 1]))
         measurements[_FROM_VEHICLE] = vehicle.outputs[_FROM_OUTPUTS]
         measurements[_FROM_FINS] = actuators.measured
         command = controller.step(measurements, commands[k + 1])
@@ -127,6 +149,10 @@ def fly(
             last = k + 1
             problem = envelope.problem(outputs[last], state[last], command)
             message = f"stopped at t = {time[last]:.3f} s: {problem}"
+            break
+        if guided and reference.complete:
+            last, steps = k + 1, k + 1
+            message = f"mission complete at t = {time[last]:.3f} s"
             break
     rows = slice(0, last + 1)
     return FlightResult(

@@ -3,9 +3,9 @@
 :func:`reentry.products.write_flight_products` (the master's post-processing hook) computes them
 after ``results.csv`` is written, for every outcome (a failed run has the rows up to its last good
 step). The signals are read by their contract names (``docs/contract.md``: ``vehicle.alpha``,
-``reference.alpha_c``, ``controller.delta_cmd_1`` ...); a signal whose columns are absent (a
-swapped third-party FMU without the diagnostics) is skipped and listed under ``missing``, never an
-error.
+``reference.alpha_c`` or ``guidance.alpha_c``, ``controller.delta_cmd_1`` ...); a signal whose
+columns are absent (a swapped third-party FMU without the diagnostics) is skipped and listed under
+``missing``, never an error.
 
 Metrics (angles in deg, as a flight engineer reads them):
 
@@ -46,6 +46,10 @@ TRAJECTORY = ("h", "V", "gamma", "psi", "lon", "lat", "mach", "qbar", "load_fact
               "heat_flux")  # fmt: skip
 """The vehicle outputs kept as the flight's trajectory (SI units, radians)."""
 
+COMMAND_SOURCES = ("reference", "guidance")
+"""The components the attitude commands may come from: the reference, or in a guided flight the
+guidance (the same nine outputs)."""
+
 _NO_FAULT = 0
 
 
@@ -82,7 +86,9 @@ class FlightRecord:
             return np.column_stack([results.column(name) for name in names])
 
         attitude = columns("attitude", [f"vehicle.{a}" for a in ANGLES])
-        commands = columns("commands", [f"reference.{a}_c" for a in ANGLES])
+        source = next((c for c in COMMAND_SOURCES if f"{c}.alpha_c" in results.names),
+                      COMMAND_SOURCES[0])
+        commands = columns("commands", [f"{source}.{a}_c" for a in ANGLES])
         fin_commands = columns("fin commands", [f"controller.delta_cmd_{i}" for i in FINS])
         fin_positions = columns("fin positions", [f"actuator.delta_{i}" for i in FINS])
         fin_effective = columns("effective fins", [f"actuator.delta_eff_{i}" for i in FINS])

@@ -12,10 +12,10 @@ target y* with its feed-forward rate v* and acceleration a* (the reference's),
 
     a = a* + omega^2 (y* - y) + 2 zeta omega (v* - v),
 
-and is then limited: to +-a_max; so that the rate stays within +-v_max
-after the step; so that the command can still stop at its bounds [y_min, y_max] with a_max (the
-rate toward a bound at most sqrt(2 a_max d) at a distance d); and, first of all, so that the
-step ends within the bounds. Targets outside the bounds are clamped to them.
+and is then limited: so that the rate stays within +-v_max after the step and the command can
+still stop at its bounds [y_min, y_max] with a_max (the rate toward a bound at the step's end at
+most sqrt(2 a_max d), d the distance left then); to +-a_max; and, first of all, so that the step
+ends within the bounds. Targets outside the bounds are clamped to them.
 """
 
 from __future__ import annotations
@@ -32,6 +32,15 @@ class ShapingLimits:
     upper: float
     rate: float
     acceleration: float
+
+
+def _braking_rate(distance: float, rate: float, a_max: float, dt: float) -> float:
+    """The largest rate toward a bound [rad/s] at the end of a step of ``dt`` [s] from ``rate``
+    at ``distance`` [rad] from it, from which ``a_max`` [rad/s^2] still stops at the bound:
+    the positive root of v^2 = 2 a_max (distance - (rate + v) dt / 2)."""
+    a_dt = a_max * dt
+    square = a_dt * a_dt + 4.0 * (2.0 * a_max * distance - a_dt * rate)
+    return 0.5 * (-a_dt + math.sqrt(square)) if square > 0.0 else 0.0
 
 
 class ShapedCommand:
@@ -52,9 +61,10 @@ class ShapedCommand:
         y, v, w = self.value, self.rate, self.omega
         a = target_acceleration + w * w * (target - y) + 2.0 * self.zeta * w * (target_rate - v)
         a_max = lim.acceleration
-        # rate toward a bound: what still stops there at a_max (half a step's travel kept back)
-        up = math.sqrt(2.0 * a_max * max(lim.upper - y - 0.5 * v * dt, 0.0))
-        down = -math.sqrt(2.0 * a_max * max(y - lim.lower + 0.5 * v * dt, 0.0))
+        # rate toward a bound: what still stops there at a_max after this step (the exact
+        # braking distance of piecewise-constant deceleration is v^2 / (2 a_max))
+        up = _braking_rate(lim.upper - y, v, a_max, dt)
+        down = -_braking_rate(y - lim.lower, -v, a_max, dt)
         high = min(lim.rate, up)
         low = max(-lim.rate, down)
         a = min(max(a, (low - v) / dt), (high - v) / dt)

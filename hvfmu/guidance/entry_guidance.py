@@ -69,12 +69,12 @@ class GuidanceParams:
     ``load_factor_max`` [g0] and the prediction horizon ``load_lead`` [s].
     """
 
-    altitude_scale: float = ranged(500.0, POSITIVE)
-    gamma_scale: float = ranged(math.radians(0.3), POSITIVE)
-    heading_scale: float = ranged(math.radians(0.5), POSITIVE)
+    altitude_scale: float = ranged(1000.0, POSITIVE)
+    gamma_scale: float = ranged(math.radians(0.15), POSITIVE)
+    heading_scale: float = ranged(math.radians(0.2), POSITIVE)
     alpha_scale: float = ranged(math.radians(2.0), POSITIVE)
     sigma_scale: float = ranged(math.radians(10.0), POSITIVE)
-    terminal_factor: float = ranged(1.0, POSITIVE)
+    terminal_factor: float = ranged(2.0, POSITIVE)
     shaping_frequency: float = ranged(1.0, POSITIVE)
     shaping_damping: float = ranged(1.0, POSITIVE)
     final_speed: float = ranged(_PROBLEM.Vf, POSITIVE)
