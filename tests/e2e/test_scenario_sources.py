@@ -14,6 +14,8 @@ from lxml import etree
 
 from fmus.actuator.variables import TABLE as ACTUATOR
 from fmus.controller.variables import TABLE as CONTROLLER
+from fmus.guidance.variables import COMPLETE
+from fmus.guidance.variables import TABLE as GUIDANCE
 from fmus.reference.variables import TABLE as REFERENCE
 from fmus.vehicle.variables import TABLE as VEHICLE
 from hvfmu.actuators import FaultType
@@ -21,35 +23,53 @@ from hvfmu.control.controller import ControllerParams
 from hvfmu.control.laws import law_named
 from hvfmu.guidance.reference import DEFAULT_TABLE
 from orchestration.ssp import load_scenario
+from reentry.scenarios import GUIDED_STOP_MARGIN
 from tests.e2e.e2e_support import SCENARIOS, SSD_NS, source_tree, ssd_tree
 
 TABLES = {"vehicle": VEHICLE, "actuator": ACTUATOR, "controller": CONTROLLER,
-          "reference": REFERENCE}
+          "reference": REFERENCE, "guidance": GUIDANCE}
 SOURCES = {"vehicle": "resources/HvVehicle.fmu", "actuator": "resources/HvActuator.fmu",
            "controller": "resources/HvController.fmu", "reference": "resources/HvReference.fmu"}
+GUIDED = tuple(name for name in SCENARIOS if name.endswith("-guided"))
+"""The guided twins: the guidance in place of the reference, everything else the base's."""
+
+
+def _commander(name: str) -> str:
+    return "guidance" if name in GUIDED else "reference"
+
+
+def _sources(name: str) -> dict[str, str]:
+    if name not in GUIDED:
+        return SOURCES
+    return {"guidance" if c == "reference" else c: "resources/HvGuidance.fmu" if c == "reference"
+            else source for c, source in SOURCES.items()}
 FMI3_ACTUATOR = {"fault-fmi3": "resources/HvActuatorFmi3.fmu"}
 """Scenarios whose actuator is the FMI 3.0 FMU (same variables as HvActuator)."""
 PAPER_NOISE = {"vehicle.noise_rate_std": 0.001, "vehicle.noise_accel_std": 0.01,
                "actuator.noise_std": 0.01}
 
 
-def _contract_connections() -> set[tuple[str, str, str, str]]:
+def _contract_connections(commander: str = "reference") -> set[tuple[str, str, str, str]]:
     """The contract (docs/contract.md), from the FMUs' own variable tables: every controller input from the
-    output of that name (fins: the actuator's measured positions, commands: the reference), the
-    actuator's commands from the controller, the vehicle's fins from the effective deflections."""
+    output of that name (fins: the actuator's measured positions, commands: the reference or the
+    guidance), the actuator's commands from the controller, the vehicle's fins from the effective
+    deflections; the guidance's inputs from the vehicle's outputs of that name."""
     vehicle_outputs = {v.name for v in VEHICLE.of("output")}
     reference_outputs = {v.name for v in REFERENCE.of("output")}
     expected = set()
     for variable in CONTROLLER.of("input"):
         name = variable.name
         source = ("actuator" if name.startswith("delta_") else
-                  "reference" if name in reference_outputs else
+                  commander if name in reference_outputs else
                   "vehicle" if name in vehicle_outputs else None)
         assert source is not None, f"controller input {name} has no source in the contract"
         expected.add((source, name, "controller", name))
     for i in range(1, 5):
         expected.add(("controller", f"delta_cmd_{i}", "actuator", f"delta_cmd_{i}"))
         expected.add(("actuator", f"delta_eff_{i}", "vehicle", f"delta_{i}"))
+    if commander == "guidance":
+        expected |= {("vehicle", v.name, "guidance", v.name) for v in GUIDANCE.of("input")}
+        assert {v.name for v in GUIDANCE.of("input")} <= vehicle_outputs
     return expected
 
 
@@ -69,22 +89,26 @@ def _reference_duration() -> float:
 def test_scenario_flies_the_whole_reference_trajectory(name):
     experiment = ssd_tree(name).find("ssd:DefaultExperiment", SSD_NS)
     assert float(experiment.get("startTime")) == 0.0
-    assert float(experiment.get("stopTime")) == pytest.approx(_reference_duration(), abs=1e-9)
+    margin = GUIDED_STOP_MARGIN if name in GUIDED else 1.0  # guided: the stop condition ends it
+    assert float(experiment.get("stopTime")) == pytest.approx(margin * _reference_duration(),
+                                                              abs=1e-9)
 
 
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_scenario_wires_the_four_components_by_the_contract(name):
     tree = ssd_tree(name)
     components = tree.findall("ssd:System/ssd:Elements/ssd:Component", SSD_NS)
-    expected = dict(SOURCES, actuator=FMI3_ACTUATOR.get(name, SOURCES["actuator"]))
+    expected = dict(_sources(name), actuator=FMI3_ACTUATOR.get(name, SOURCES["actuator"]))
     assert {c.get("name"): c.get("source") for c in components} == expected
     connections = {(c.get("startElement"), c.get("startConnector"), c.get("endElement"),
                     c.get("endConnector"))
                    for c in tree.findall("ssd:System/ssd:Connections/ssd:Connection", SSD_NS)}
-    assert connections == _contract_connections()
+    assert connections == _contract_connections(_commander(name))
     ordered = [(c.get("endElement"), c.get("endConnector"))
                for c in tree.findall("ssd:System/ssd:Connections/ssd:Connection", SSD_NS)]
     for name, table in TABLES.items():  # each component's inputs in its declaration order,
+        if name not in expected:
+            continue
         inputs = [v.name for v in table.of("input")]  # the order the master sets them in and
         assert [c for e, c in ordered if e == name] == inputs  # the slaves' fast path takes
     for component in components:  # declared connectors: the FMU's causality and unit
@@ -104,7 +128,8 @@ def test_scenario_states_the_masters_step_order_and_the_osp_step(name):
     by_type = {a.get("type"): a[0] for a in annotations}
     master = by_type["org.hvfmu.master"]
     assert (master.get("stepSize"), master.get("algorithm"), master.get("executionOrder")) == (
-        "0.005", "gauss-seidel", "reference controller actuator vehicle")
+        "0.005", "gauss-seidel", f"{_commander(name)} controller actuator vehicle")
+    assert master.get("stopWhen") == (f"guidance.{COMPLETE}" if name in GUIDED else None)
     osp = by_type["com.opensimulationplatform"]
     assert etree.QName(osp).localname == "Algorithm"
     assert osp[0].get("baseStepSize") == "0.005"
@@ -134,6 +159,7 @@ CASES = {
     "fault-noise": _case(d_bar=0.1, fault=True, noise=True),
     "fault-fmi3": _case(d_bar=0.1, fault=True),
 }
+CASES.update({name: CASES[name.removesuffix("-guided")] for name in GUIDED})
 
 
 def _resolved(archive: Path, tmp_path: Path) -> dict[str, object]:
@@ -154,7 +180,7 @@ def test_scenario_sets_the_papers_case(name, archives, tmp_path):
     for key, expected in PAPER_NOISE.items():
         assert values[key] == expected, key
     filtered = values["controller.lpf_cutoff"] > 0
-    assert filtered == (name == "fault-noise")  # the paper filters only the noisy case
+    assert filtered == (name.removesuffix("-guided") == "fault-noise")  # only the noisy case
     if filtered:  # a cutoff the 5 ms controller can realise (below Nyquist)
         ControllerParams(lpf_cutoff=values["controller.lpf_cutoff"], dt=values["controller.dt"])
     assert values["controller.dt"] == float(ssd_tree(name).find(
@@ -169,7 +195,8 @@ def test_each_component_has_one_binding_and_the_system_none():
         assert tree.findall("ssd:System/ssd:ParameterBindings", SSD_NS) == []
         for component in tree.findall("ssd:System/ssd:Elements/ssd:Component", SSD_NS):
             bindings = component.findall("ssd:ParameterBindings/ssd:ParameterBinding", SSD_NS)
-            expected = [] if component.get("name") == "reference" else [f"{component.get('name')}.ssv"]
+            unbound = component.get("name") in ("reference", "guidance")
+            expected = [] if unbound else [f"{component.get('name')}.ssv"]
             assert [b.get("source") for b in bindings] == expected, (name, component.get("name"))
 
 
