@@ -17,7 +17,7 @@ from hvfmu.control.controller import AttitudeController, ControllerParams
 from hvfmu.control.nominal_model import NominalModel
 from hvfmu.dynamics.vehicle import Vehicle, VehicleParams
 
-COMPONENTS = ("reference", "controller", "actuator", "vehicle")
+COMPONENTS = ("reference", "guidance", "controller", "actuator", "vehicle")
 NOMINAL_PREFIX = "nominal_"
 """The controller's parameters of its nominal model (``nominal_Ixx`` ...)."""
 

@@ -1,4 +1,4 @@
-"""Every value the four FMUs reject, given to ``run.py`` as ``--set``: exit 2 before the first
+"""Every value the five FMUs reject, given to ``run.py`` as ``--set``: exit 2 before the first
 step, one line naming the component, the variable and the component's own reason, nothing
 written.
 
@@ -19,12 +19,14 @@ import pytest
 
 from fmus.actuator.variables import TABLE as ACTUATOR_TABLE
 from fmus.controller.variables import TABLE as CONTROLLER_TABLE
+from fmus.guidance.variables import TABLE as GUIDANCE_TABLE
 from fmus.reference.variables import TABLE as REFERENCE_TABLE
 from fmus.vehicle.variables import TABLE as VEHICLE_TABLE
 from hvfmu.actuators import ActuatorParams
 from hvfmu.control.controller import ControllerParams
 from hvfmu.control.nominal_model import NominalModel
 from hvfmu.dynamics.vehicle import VehicleParams
+from hvfmu.guidance.entry_guidance import GuidanceParams
 from hvfmu.parameters import field_range
 from orchestration.cli import main
 
@@ -34,6 +36,7 @@ SOURCES = {
     "vehicle": (VEHICLE_TABLE, ((VehicleParams, ""),)),
     "actuator": (ACTUATOR_TABLE, ((ActuatorParams, ""),)),
     "controller": (CONTROLLER_TABLE, ((ControllerParams, ""), (NominalModel, "nominal_"))),
+    "guidance": (GUIDANCE_TABLE, ((GuidanceParams, ""),)),
 }
 """Component -> its FMU's variable table and the dataclasses its parameters come from."""
 
@@ -54,6 +57,8 @@ JOINT = [
     ("reference", "trajectory", "nowhere.csv", "rejected parameter trajectory = 'nowhere.csv': "
      "not a trajectory table: No such file or directory"),
     ("reference", "time_shift", "nan", "rejected parameter time_shift = nan: must be finite"),
+    ("guidance", "trajectory", "nowhere.csv", "rejected parameter trajectory = 'nowhere.csv': "
+     "not a trajectory table: No such file or directory"),
 ]
 """(component, variable, value, the FMU's reason): conditions beyond one field's range."""
 
@@ -104,7 +109,11 @@ UNCHECKED = {("vehicle", "aero_enabled"), ("vehicle", "noise_enabled"),
 """Parameters with no invalid value: Booleans."""
 
 
-def test_every_parameter_of_the_four_fmus_is_tried_with_each_kind_of_check():
+ARCHIVE = {"guidance": "nominal-guided"}
+"""The scenario a component's values are tried in (default: nominal)."""
+
+
+def test_every_parameter_of_the_five_fmus_is_tried_with_each_kind_of_check():
     tables = {**{c: table for c, (table, _) in SOURCES.items()}, "reference": REFERENCE_TABLE}
     parameters = {(c, v.name) for c, table in tables.items() for v in table.of("parameter")}
     checked = {(c, n) for c, n, _, _ in CASES}
@@ -124,7 +133,8 @@ def test_every_parameter_of_the_four_fmus_is_tried_with_each_kind_of_check():
 def test_a_rejected_value_exits_2_with_its_reason(archives, tmp_path, capsys, component,
                                                   variable, value, expected):
     out = tmp_path / "out"
-    status = main([str(archives["nominal"]), "--no-build", "--out", str(out), "--set",
+    status = main([str(archives[ARCHIVE.get(component, "nominal")]), "--no-build", "--out",
+                   str(out), "--set",
                    f"{component}.{variable}={value}"])
     err = capsys.readouterr().err
     assert status == 2, err

@@ -40,6 +40,8 @@ def test_scenario_flies_a_short_horizon_with_results_plots_and_metrics(name, arc
     assert overall["chattering_deg_per_s"] > 0
     assert flight["after_fault"] is None  # the fault (if any) comes at 10 s
     assert set(flight["peak"]) == {"qbar_Pa", "load_factor_g", "heat_flux_W_per_m2"}
+    assert set(flight["peak_fraction_of_limit"]) == set(flight["peak"])
+    assert flight["terminal"] == {"final_speed_m_per_s": 2300.0, "reached": False}  # in 3 s
     assert flight["left_envelope_at_s"] is None
 
 
