@@ -22,7 +22,7 @@ _ESCAPED_BAR = "\\|"  # a literal | inside a Markdown table cell
 _NOTES = """\
 # The FMUs
 
-Four FMI 2.0 co-simulation FMUs, built with [pythonfmu](https://github.com/NTNU-IHB/PythonFMU)
+Five FMI 2.0 co-simulation FMUs, built with [pythonfmu](https://github.com/NTNU-IHB/PythonFMU)
 0.7.0 from thin slaves over `hvfmu` (`docs/contract.md` is the contract), and the actuator bank
 once more as an FMI 3.0 co-simulation FMU, built with
 [pythonfmu3](https://github.com/Open-Simulation-Platform/pythonfmu3) 0.3.4:
@@ -33,6 +33,7 @@ once more as an FMI 3.0 co-simulation FMU, built with
 | `HvActuator` | `fmus/actuator/hv_actuator_slave.py` | `actuators.ActuatorBank` |
 | `HvReference` | `fmus/reference/hv_reference_slave.py` | `guidance.reference.ReferenceTrajectory` |
 | `HvController` | `fmus/controller/hv_controller_slave.py` | `control.controller.AttitudeController` |
+| `HvGuidance` | `fmus/guidance/hv_guidance_slave.py` | `guidance.entry_guidance.EntryGuidance` |
 | `HvActuatorFmi3` (FMI 3.0) | `fmus/actuator/hv_actuator_fmi3_slave.py` | `actuators.ActuatorBank` |
 
 Each model's folder holds its variable table (`variables.py`: the one source of its interface,
@@ -48,6 +49,12 @@ the same values bit for bit: the scenario `fault-fmi3` flies `fault` with it. It
 and package copies (`hvactuatorfmi3_hvfmu`, `hvactuatorfmi3_fmus`) and the embedded `pythonfmu3`
 have names of their own, so it runs in one process with the FMI 2.0 FMUs. What differs at its
 FMI boundary (pythonfmu3's behaviour) is in docs/interop.md, "FMI 3.0 actuator".
+
+`HvGuidance` (docs/guidance.md) has HvReference's nine outputs, so it takes the reference's
+place in the guided scenarios; its inputs are the vehicle's outputs of the same names, and its
+output `mission_complete` is the guided scenarios' stop condition. It has no cross-check folder
+yet (its experiment would need a navigation input history); `tests/fmus/test_guidance_fmu.py`
+checks it through fmpy against the plain-Python law.
 
 ## Building
 

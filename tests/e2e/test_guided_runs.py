@@ -1,6 +1,6 @@
 """Guided flights through run.py: the master's stop condition ends them where the guidance says
-the mission ends, and the summary reports the terminal errors there; (slow) a full guided flight
-against the issue's goals."""
+the mission ends, and the summary reports the terminal errors there; (slow) a full guided fault
+flight meets the issue's goals."""
 
 from __future__ import annotations
 
@@ -32,18 +32,18 @@ def test_the_stop_condition_ends_the_flight_when_the_mission_is_complete(archive
 
 
 @pytest.mark.slow
-def test_a_full_guided_fault_flight_reaches_v_f_within_the_limits(archives, tmp_path):
+def test_a_full_guided_fault_flight_meets_the_goals(archives, tmp_path):
     """fault-guided (d_bar = 0.1, the left elevon at 50 % from 10 s, INDI-TW) to V = V_f: the
-    path peaks within 3 % of their limits and the heading and flight-path angle close to their
-    targets; the altitude misses the issue's 500 m (docs/guidance.md says why) and is held to
-    what the design achieves, 1.5 km; the inner loop still tracks."""
+    path peaks within 3 % of their limits, the terminal errors within the issue's goals
+    (measured: dh +337 m, dgamma -0.11 deg, dpsi -0.03 deg; the open-loop fault flight misses
+    the heading by 5 deg), and the inner loop tracks as open loop (RMS 0.25 deg)."""
     done = run_cli(RUN, archives["fault-guided"], "--no-build", "--quiet", "--out", tmp_path)
     assert done.returncode == 0, done.stderr
     flight = summary_of(tmp_path)["flight"]
     assert all(fraction <= 1.03 for fraction in flight["peak_fraction_of_limit"].values())
     terminal = flight["terminal"]
     assert terminal["reached"]
-    assert abs(terminal["psi_error_deg"]) <= 0.5 and abs(terminal["gamma_error_deg"]) <= 0.5
-    assert abs(terminal["h_error_m"]) <= 1500.0
+    assert abs(terminal["h_error_m"]) <= 500.0
+    assert abs(terminal["gamma_error_deg"]) <= 0.3 and abs(terminal["psi_error_deg"]) <= 0.5
     assert all(v < 0.5 for v in flight["overall"]["rms_error_deg"].values())
     assert flight["left_envelope_at_s"] is None
