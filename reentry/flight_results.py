@@ -3,9 +3,9 @@
 :func:`reentry.products.write_flight_products` (the master's post-processing hook) computes them
 after ``results.csv`` is written, for every outcome (a failed run has the rows up to its last good
 step). The signals are read by their contract names (``docs/contract.md``: ``vehicle.alpha``,
-``reference.alpha_c``, ``controller.delta_cmd_1`` ...); a signal whose columns are absent (a
-swapped third-party FMU without the diagnostics) is skipped and listed under ``missing``, never an
-error.
+``reference.alpha_c`` or ``guidance.alpha_c``, ``controller.delta_cmd_1`` ...); a signal whose
+columns are absent (a swapped third-party FMU without the diagnostics) is skipped and listed under
+``missing``, never an error.
 
 Metrics (angles in deg, as a flight engineer reads them):
 
@@ -17,7 +17,11 @@ Metrics (angles in deg, as a flight engineer reads them):
 - the controller's residual norm [rad/s^2] (RMS and peak), the peaks of dynamic pressure [Pa],
   load factor [g] and heat flux [W/m^2], the final flight state, and the first time the vehicle
   left the aerodynamic database's Mach, alpha or beta range (past it the tables are held at
-  their edges, so the flight is no longer meaningful).
+  their edges, so the flight is no longer meaningful);
+- against the mission (:class:`Mission`: the reference's terminal state and path limits): each
+  peak as a fraction of its limit, and the terminal errors of altitude [m], flight-path angle and
+  heading [deg] where the speed first falls to V_f (linear interpolation between the two samples
+  around it; ``reached`` false and no errors when it never does).
 
 The RMS, peak and chattering formulas are the harness's own (:class:`hvfmu.closed_loop.
 FlightResult`), applied to the recorded columns: one implementation for both.
@@ -41,6 +45,10 @@ FINS = (1, 2, 3, 4)
 TRAJECTORY = ("h", "V", "gamma", "psi", "lon", "lat", "mach", "qbar", "load_factor",
               "heat_flux")  # fmt: skip
 """The vehicle outputs kept as the flight's trajectory (SI units, radians)."""
+
+COMMAND_SOURCES = ("reference", "guidance")
+"""The components the attitude commands may come from: the reference, or in a guided flight the
+guidance (the same nine outputs)."""
 
 _NO_FAULT = 0
 
@@ -78,7 +86,9 @@ class FlightRecord:
             return np.column_stack([results.column(name) for name in names])
 
         attitude = columns("attitude", [f"vehicle.{a}" for a in ANGLES])
-        commands = columns("commands", [f"reference.{a}_c" for a in ANGLES])
+        source = next((c for c in COMMAND_SOURCES if f"{c}.alpha_c" in results.names),
+                      COMMAND_SOURCES[0])
+        commands = columns("commands", [f"{source}.{a}_c" for a in ANGLES])
         fin_commands = columns("fin commands", [f"controller.delta_cmd_{i}" for i in FINS])
         fin_positions = columns("fin positions", [f"actuator.delta_{i}" for i in FINS])
         fin_effective = columns("effective fins", [f"actuator.delta_eff_{i}" for i in FINS])
@@ -99,6 +109,47 @@ class FlightRecord:
         if self.attitude is None or self.commands is None:
             return None
         return self.attitude - self.commands
+
+
+@dataclass(frozen=True)
+class Mission:
+    """What a flight must achieve: the terminal state at the final speed ``final_speed`` [m/s]
+    (altitude [m], flight-path angle and heading [rad]) and the path limits (dynamic pressure
+    [Pa], load factor [g], heat flux [W/m^2])."""
+
+    final_speed: float
+    altitude: float
+    gamma: float
+    heading: float
+    qbar_max: float
+    load_factor_max: float
+    heat_flux_max: float
+
+    def peak_fractions(self, peaks: Mapping[str, float]) -> dict[str, float]:
+        """Each peak of :func:`flight_metrics`' ``peak`` divided by its limit [1]."""
+        limits = {"qbar_Pa": self.qbar_max, "load_factor_g": self.load_factor_max,
+                  "heat_flux_W_per_m2": self.heat_flux_max}
+        return {name: value / limits[name] for name, value in peaks.items()}
+
+    def terminal(self, record: FlightRecord) -> dict | None:
+        """The terminal errors where the speed first falls to :attr:`final_speed` (None when
+        the record lacks altitude, speed, flight-path angle or heading)."""
+        names = ("h", "V", "gamma", "psi")
+        if not all(name in record.trajectory for name in names):
+            return None
+        h, speed, gamma, psi = (record.trajectory[name] for name in names)
+        out: dict[str, object] = {"final_speed_m_per_s": self.final_speed}
+        below = np.flatnonzero(speed <= self.final_speed)
+        if len(below) == 0 or below[0] == 0:
+            return {**out, "reached": False}
+        k = int(below[0])
+        w = (speed[k - 1] - self.final_speed) / (speed[k - 1] - speed[k])
+        at = lambda x: float(x[k - 1] + w * (x[k] - x[k - 1]))  # noqa: E731
+        heading = math.remainder(at(psi) - self.heading, math.tau)
+        return {**out, "reached": True, "time_s": at(record.time),
+                "h_error_m": at(h) - self.altitude,
+                "gamma_error_deg": math.degrees(at(gamma) - self.gamma),
+                "psi_error_deg": math.degrees(heading)}
 
 
 @dataclass(frozen=True)
@@ -173,7 +224,7 @@ def _window_metrics(metrics: _HarnessMetrics, start: float) -> dict | None:
 
 
 def flight_metrics(record: FlightRecord, fault_time: float | None = None,
-                   envelope: Envelope | None = None) -> dict:
+                   envelope: Envelope | None = None, mission: Mission | None = None) -> dict:
     """The metrics of the module docstring as a JSON-ready dict."""
     metrics = _HarnessMetrics(record.time, record.errors, record.fin_commands)
     start = float(record.time[0])
@@ -198,6 +249,9 @@ def flight_metrics(record: FlightRecord, fault_time: float | None = None,
                                        ("lon", "deg", math.degrees), ("lat", "deg", math.degrees))
              if name in record.trajectory}  # fmt: skip
     out["final"] = final
+    if mission is not None:
+        out["peak_fraction_of_limit"] = mission.peak_fractions(peaks)
+        out["terminal"] = mission.terminal(record)
     if envelope is not None:
         out["left_envelope_at_s"] = envelope.first_exit(record)
     out["missing"] = list(record.missing)
