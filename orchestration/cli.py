@@ -109,8 +109,9 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _summary(system: CoupledSystem, scenario: Path, outcome: RunOutcome, wall_time: float,
+def run_summary(system: CoupledSystem, scenario: Path, outcome: RunOutcome, wall_time: float,
              sets: Sequence[str], clock: str, files: dict[str, str]) -> dict:
+    """The ``summary.json`` of a run, before the post-processing hooks add to it."""
     results = outcome.results
     return {
         "scenario": str(scenario),
@@ -170,7 +171,7 @@ def _run(system: CoupledSystem, args: argparse.Namespace, out_dir: Path,
         files["mat"] = write_mat(outcome.results, mat).name
     else:
         mat.unlink(missing_ok=True)
-    summary = _summary(system, args.scenario, outcome, wall_time, args.set, args.clock, files)
+    summary = run_summary(system, args.scenario, outcome, wall_time, args.set, args.clock, files)
     hook_error = post_process(out_dir, outcome.results, summary)
     if hook_error:
         summary["post_processing_error"] = hook_error

@@ -9,6 +9,7 @@ and the run settings. Every problem is a one-line :class:`ScenarioError`.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -375,3 +376,15 @@ def bind_system(scenario: Scenario, work_dir: Path,
     return CoupledSystem(scenario.name, scenario.ssd_path, tuple(components.values()), links,
                          tuple(final.values()), scenario.start_time, stop, step, step_source,
                          algorithm, order, decimation, plan)
+
+
+def with_sets(system: CoupledSystem, sets: Sequence[str]) -> CoupledSystem:
+    """``system`` with ``sets`` (``component.variable=value``, as ``--set``) applied over its
+    start values and checked as :func:`bind_system` checks them (one-line ScenarioError): a
+    campaign binds a scenario once and flies it with each flight's values."""
+    components = {c.name: c for c in system.components}
+    final = {(v.component, v.variable.name): v for v in system.start_values}
+    for text in sets:
+        value = _start_value(parse_set(text, components), components)
+        final[(value.component, value.variable.name)] = value
+    return dataclasses.replace(system, start_values=tuple(final.values()))

@@ -15,8 +15,9 @@ from reentry.flight_plots import ReferenceTable, write_plots
 from reentry.flight_results import Envelope, FlightRecord, fault_onset, flight_metrics
 
 
-def write_flight_products(result_dir: Path, results: Results, summary: dict) -> dict:
-    """Write ``result_dir``/*.png and return ``{"flight": metrics, "plots": [file names]}``."""
+def write_flight_products(result_dir: Path | None, results: Results, summary: dict) -> dict:
+    """Write ``result_dir``/*.png and return ``{"flight": metrics, "plots": [file names]}``
+    (no ``result_dir``, as in a campaign's flights: the metrics only, no plots)."""
     record = FlightRecord.from_results(results)
     parameters = summary.get("settings", {}).get("parameters", {})
     fault_time = fault_onset(parameters)
@@ -28,5 +29,6 @@ def write_flight_products(result_dir: Path, results: Results, summary: dict) -> 
     title = f"{summary.get('name', 'flight')}: {parameters.get('controller.law', '')} " \
             f"({summary.get('status', '')})"
     reference = ReferenceTable.for_run(parameters)
-    plots = write_plots(Path(result_dir), {"": record}, fault_time, reference, title)
+    plots = [] if result_dir is None else write_plots(Path(result_dir), {"": record}, fault_time,
+                                                      reference, title)
     return {"flight": metrics, "plots": plots}

@@ -46,6 +46,8 @@ _PARAMETERS = (
     field_parameter(_D, "k_Cn", "Uncertainty factor on the yawing-moment coefficient Cn", "1"),
     field_parameter(_D, "k_damping", "Uncertainty factor on the rate-damping derivatives "
                     "Clp, Cmq, Cnr", "1"),
+    field_parameter(_D, "k_rho", "Atmosphere uncertainty: factor on the US76 density (loads, "
+                    "dynamic pressure, heat flux; not the speed of sound)", "1"),
     field_parameter(_D, "noise_enabled", "Gaussian sensor noise on p, q, r and p_dot, "
                     "q_dot, r_dot"),
     field_parameter(_D, "noise_rate_std", "Noise standard deviation on p, q, r",

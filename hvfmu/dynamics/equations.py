@@ -6,7 +6,8 @@ the project's (7)-(9) (:mod:`hvfmu.dynamics.kinematics`); rotation: (10)-(12) wi
 (:mod:`hvfmu.dynamics.rotational`); aerodynamics from the tabulated database; the paper's disturbance d(t)
 enters the attitude-angle accelerations, i.e. ``omega_dot += T^-1 d``.
 
-Aerodynamic forces: ``F_B = qbar S_ref k .* [CX, CY, CZ]``; moments about the database's moment
+The density is the US76 density times ``k_rho`` (atmosphere uncertainty; the speed of sound, hence Mach,
+stays US76's). Aerodynamic forces: ``F_B = qbar S_ref k .* [CX, CY, CZ]``; moments about the database's moment
 reference point ``qbar S_ref L_ref (k .* [Cl, Cm, Cn] + k_damping [Clp p^, Cmq q^, Cnr r^])`` with
 ``p^ = p L_ref / (2V)`` etc., transferred to the CG, which lies ``cg_offset`` metres aft of the reference
 point: ``M_cg = M_mrp + [cg_offset, 0, 0] x F_B``. Wind-axes loads ``[-D, Y, -L] = C_WB F_B``.
@@ -34,7 +35,7 @@ HEAT_FLUX_COEFFICIENT = 9.4369e-5
 
 MODEL_PARAMETERS = (
     "mass", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz", "S_ref", "L_ref", "cg_offset",
-    "aero_enabled", "d_bar", "k_CX", "k_CY", "k_CZ", "k_Cl", "k_Cm", "k_Cn", "k_damping",
+    "aero_enabled", "d_bar", "k_CX", "k_CY", "k_CZ", "k_Cl", "k_Cm", "k_Cn", "k_damping", "k_rho",
 )  # fmt: skip
 """Order of the numeric parameter vector the equations take."""
 
@@ -62,7 +63,8 @@ def equations_of_motion(
     alpha, beta, sigma = state[6], state[7], state[8]
     omega = state[9:12]
 
-    _, _, rho, sound_speed = us76(h)
+    _, _, rho_standard, sound_speed = us76(h)
+    rho = p["k_rho"] * rho_standard
     qbar = 0.5 * rho * speed**2
     force_k = ca.vertcat(p["k_CX"], p["k_CY"], p["k_CZ"])
     moment_k = ca.vertcat(p["k_Cl"], p["k_Cm"], p["k_Cn"])

@@ -41,8 +41,9 @@ class VehicleParams:
     Defaults are the paper's vehicle and Table I. Products of inertia follow
     :func:`hvfmu.dynamics.rotational.inertia_tensor`. ``cg_offset`` is the CG position aft of the
     aerodynamic database's moment reference point [m]. ``k_*`` multiply the true aerodynamic coefficients
-    (model uncertainty; the controllers' nominal model does not see them). ``d_bar`` is the disturbance
-    magnitude [rad/s^2]. Noise std devs: body rates [rad/s], angular accelerations [rad/s^2].
+    (model uncertainty; the controllers' nominal model does not see them); ``k_rho`` multiplies the US76
+    density (atmosphere uncertainty: loads, dynamic pressure, heat flux; not the speed of sound). ``d_bar`` is
+    the disturbance magnitude [rad/s^2]. Noise std devs: body rates [rad/s], angular accelerations [rad/s^2].
     """
 
     mass: float = ranged(paper.MASS, POSITIVE)
@@ -76,6 +77,7 @@ class VehicleParams:
     k_Cm: float = 1.0
     k_Cn: float = 1.0
     k_damping: float = 1.0
+    k_rho: float = ranged(1.0, POSITIVE)
     noise_enabled: bool = False
     noise_rate_std: float = ranged(0.001, NON_NEGATIVE)
     noise_accel_std: float = ranged(0.01, NON_NEGATIVE)

@@ -80,6 +80,7 @@ PARAMETER_CASES: dict[str, tuple[object, dict[str, object]]] = {
     "k_Cm": (1.2, {}),
     "k_Cn": (1.2, {}),
     "k_damping": (1.5, {}),
+    "k_rho": (1.2, {}),
     "noise_enabled": (True, {}),
     "noise_rate_std": (0.01, {"noise_enabled": True}),
     "noise_accel_std": (0.05, {"noise_enabled": True}),
