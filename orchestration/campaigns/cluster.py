@@ -1,0 +1,47 @@
+"""The Dask cluster a campaign runs on: a LocalCluster of single-thread worker processes, or an
+existing scheduler (``dask scheduler`` / ``dask worker`` on other machines)."""
+
+from __future__ import annotations
+
+import logging
+import os
+from contextlib import contextmanager
+
+from distributed import Client, LocalCluster
+
+from orchestration.errors import ScenarioError
+
+CONNECT_TIMEOUT = 10.0
+"""Seconds to reach a ``--scheduler`` before the address counts as unreachable."""
+
+
+def default_workers() -> int:
+    """One worker per core this process may use."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+@contextmanager
+def campaign_client(workers: int | None, scheduler: str | None):
+    """A connected ``distributed.Client``; ScenarioError (bad input) for an unreachable
+    scheduler. A LocalCluster's workers have one thread each (a flight is single-threaded,
+    and the FMUs' Python must not share an interpreter between flights at once); its
+    dashboard takes a free port."""
+    if scheduler is not None:
+        try:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise ScenarioError(f"--scheduler {scheduler}: cannot reach the scheduler: "
+                                f"{type(exc).__name__}: {exc}") from None
+        try:
+            yield client
+        finally:
+            client.close()
+        return
+    cluster = LocalCluster(n_workers=workers or default_workers(), threads_per_worker=1,
+                           processes=True, dashboard_address=":0", silence_logs=logging.ERROR)
+    client = Client(cluster)
+    try:
+        yield client
+    finally:
+        client.close()
+        cluster.close()

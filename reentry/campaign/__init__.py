@@ -1,0 +1,35 @@
+"""The reentry application's campaign hooks (entry-point group ``orchestration.campaign``).
+
+What :mod:`orchestration.campaigns.application` reads: the noise seeds each run draws its own
+of, the signals kept as histories for the envelope plots, the variants (``--laws``: a
+registered control law with its paper gains, as ``reentry.compare`` flies it) and the GNC
+report (:mod:`reentry.campaign.report`).
+"""
+
+from __future__ import annotations
+
+from hvfmu.control.laws import law_named, law_names
+from reentry.campaign.report import write_report
+
+NOISE_SEEDS = ("vehicle.seed", "actuator.seed")
+"""The sensor-noise and fin-measurement-noise seeds: each run gets its own."""
+
+HISTORY = (
+    "vehicle.alpha", "vehicle.beta", "vehicle.sigma", "reference.alpha_c", "reference.beta_c",
+    "reference.sigma_c", "vehicle.qbar", "vehicle.load_factor", "vehicle.heat_flux", "vehicle.h",
+    "vehicle.V", "vehicle.mach", "controller.residual_norm",
+)  # fmt: skip
+"""The signals of the envelope plots: attitude and commands (the errors), the path-limited
+loads, altitude, speed and Mach, the controller's residual."""
+
+
+def variant(name: str) -> tuple[str, ...]:
+    """``controller.law`` and the law's paper gains (ValueError for an unknown law)."""
+    if name not in law_names():
+        raise ValueError(f"unknown law {name!r} (one of {', '.join(law_names())})")
+    gains = law_named(name).paper_gains
+    return (f"controller.law={name}",
+            *(f"controller.{k}={v!r}" for k, v in gains._asdict().items()))
+
+
+__all__ = ["HISTORY", "NOISE_SEEDS", "variant", "write_report"]
