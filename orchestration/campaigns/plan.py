@@ -20,6 +20,7 @@ from orchestration.campaigns.dispersions import Choice, Dispersions
 from orchestration.errors import ScenarioError
 from orchestration.system import CoupledSystem, with_sets
 
+
 @dataclass(frozen=True)
 class Flight:
     """One flight: run index, variant label and the ``--set`` list that makes it (the variant's

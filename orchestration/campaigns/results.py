@@ -68,7 +68,7 @@ class Journal:
 
     def __init__(self, folder: Path) -> None:
         self.folder = folder
-        self._stream = open(folder / JOURNAL, "a", encoding="utf-8")  # noqa: SIM115
+        self._stream = open(folder / JOURNAL, "a", encoding="utf-8")
 
     def record(self, row: Mapping[str, object], history: pd.DataFrame | None) -> None:
         if history is not None:
