@@ -14,6 +14,9 @@ from orchestration.errors import ScenarioError
 CONNECT_TIMEOUT = 10.0
 """Seconds to reach a ``--scheduler`` before the address counts as unreachable."""
 
+WORKER_TIMEOUT = 120.0
+"""Seconds to wait for a ``--scheduler``'s first worker."""
+
 
 def default_workers() -> int:
     """One worker per core this process may use."""
@@ -33,6 +36,11 @@ def campaign_client(workers: int | None, scheduler: str | None):
             raise ScenarioError(f"--scheduler {scheduler}: cannot reach the scheduler: "
                                 f"{type(exc).__name__}: {exc}") from None
         try:
+            try:
+                client.wait_for_workers(1, timeout=WORKER_TIMEOUT)
+            except TimeoutError:
+                raise ScenarioError(f"--scheduler {scheduler}: no worker joined in "
+                                    f"{WORKER_TIMEOUT:g} s") from None
             yield client
         finally:
             client.close()
