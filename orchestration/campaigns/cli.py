@@ -13,8 +13,10 @@ from __future__ import annotations
 
 import argparse
 import shutil
+import signal
 import sys
 import tempfile
+import threading
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -244,6 +246,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     log = (lambda _line: None) if args.quiet else (lambda line: print(line, file=sys.stderr))
     application = installed_application()
     work = Path(tempfile.mkdtemp(prefix="campaign-"))
+    # Ctrl-C interrupts the campaign even where SIGINT came ignored (a background job)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler) \
+        if threading.current_thread() is threading.main_thread() else None
     try:
         try:
             prepared = _Prepared(args, argv, application, work)
@@ -259,6 +264,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"error: {exc}", file=sys.stderr)
             return EXIT_BAD_INPUT
     finally:
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
         shutil.rmtree(work, ignore_errors=True)
         sys.stdout.flush()
         sys.stderr.flush()

@@ -111,7 +111,8 @@ def test_a_scheduler_and_two_worker_processes_on_localhost(archives, one_worker,
 
 def test_an_interrupted_campaign_resumes_and_keeps_its_runs(archives, one_worker, tmp_path):
     out = tmp_path / "interrupted"
-    args = _args(archives["nominal"], out, "--workers", "1", runs=3, stop=0.5)
+    # flights of 3 s (about a second each on one warm worker) leave time to interrupt
+    args = _args(archives["nominal"], out, "--workers", "1", runs=3, stop=3.0)
     process = subprocess.Popen([sys.executable, "-m", "orchestration.campaign", *args],
                                cwd=REPO, stderr=subprocess.PIPE, text=True)
     journal = out / "journal.jsonl"
@@ -125,10 +126,11 @@ def test_an_interrupted_campaign_resumes_and_keeps_its_runs(archives, one_worker
     assert len(pd.read_parquet(out / "runs.parquet")) == recorded
     assert main([*args, "--resume"]) == 0
     resumed = _metrics(out)
-    assert len(resumed) == 6
-    # the first two runs are those of the two-run campaign: the plan does not depend on N
-    pd.testing.assert_frame_equal(resumed[resumed["run"] < 2].reset_index(drop=True),
-                                  _metrics(one_worker), check_exact=True)
+    assert len(resumed) == 6 and set(resumed["status"]) == {"completed"}
+    # the first two runs draw the two-run campaign's values: the plan does not depend on N
+    sampled = json.loads((out / "manifest.json").read_text())["sampled"]
+    pd.testing.assert_frame_equal(resumed.loc[resumed["run"] < 2, sampled].reset_index(drop=True),
+                                  _metrics(one_worker)[sampled], check_exact=True)
 
 
 @pytest.mark.parametrize(("change", "expected"), [
