@@ -41,10 +41,11 @@ def outcome_lines(campaign: Campaign) -> list[str]:
 def statistics_lines(campaign: Campaign, columns: Sequence[str],
                      labels: dict[str, str] | None = None) -> list[str]:
     """Per column and variant: flights with a value, P50, P99, P99.865, mean and sigma,
-    mean + 3 sigma (over the completed flights)."""
+    mean - 3 sigma and mean + 3 sigma (over the completed flights)."""
     heads = [f"P{p:g}" for p in PERCENTILES]
-    lines = ["| metric | variant | n | " + " | ".join(heads) + " | mean | sigma | mean + 3 sigma |",
-             "|---|---|---|" + "---|" * (len(heads) + 3)]
+    lines = ["| metric | variant | n | " + " | ".join(heads)
+             + " | mean | sigma | mean - 3 sigma | mean + 3 sigma |",
+             "|---|---|---|" + "---|" * (len(heads) + 4)]
     completed = campaign.runs[campaign.runs["status"] == "completed"]
     for column in columns:
         for variant in campaign.variants:
@@ -52,8 +53,8 @@ def statistics_lines(campaign: Campaign, columns: Sequence[str],
                                    errors="coerce").to_numpy(dtype=float)
             mean, sigma = mean_sigma(values)
             finite = int((values == values).sum())
-            cells = [number(v) for v in percentiles(values)] + [number(mean), number(sigma),
-                                                                number(mean + 3 * sigma)]
+            cells = [number(v) for v in percentiles(values)] + [
+                number(mean), number(sigma), number(mean - 3 * sigma), number(mean + 3 * sigma)]
             name = (labels or {}).get(column, f"`{column}`")
             lines.append(f"| {name} | {variant} | {finite} | " + " | ".join(cells) + " |")
     return lines

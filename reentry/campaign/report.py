@@ -99,8 +99,8 @@ def _sensitivity_lines(runs: pd.DataFrame, campaign: Campaign, variants) -> list
                   "| dispersed | " + " | ".join(KEY_METRICS[m] for m in metrics) + " |",
                   "|---|" + "---|" * len(metrics)]
         for name in sampled:
-            cells = [number(spearman(rows[name], pd.to_numeric(rows[m], errors="coerce")))
-                     for m in metrics]
+            rhos = [spearman(rows[name], pd.to_numeric(rows[m], errors="coerce")) for m in metrics]
+            cells = ["" if rho != rho else f"{rho:+.2f}" for rho in rhos]
             lines.append(f"| `{name}` | " + " | ".join(cells) + " |")
         lines.append("")
     return lines
