@@ -9,9 +9,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from orchestration.campaigns.application import installed_application
 from orchestration.campaigns.results import FLIGHT_COLUMNS, Campaign
 from orchestration.campaigns.stats import clopper_pearson
-from reentry.campaign import variant
+from reentry.campaign import HISTORY, NOISE_SEEDS, variant
 from reentry.campaign.criteria import TARGET, criteria, judge, terminal_errors
 from reentry.campaign.report import write_report
 
@@ -95,3 +96,11 @@ def test_a_variant_is_the_law_with_its_paper_gains():
                                "controller.k3=2.2", "controller.k4=2.0")
     with pytest.raises(ValueError, match="unknown law 'PID'"):
         variant("PID")
+
+
+def test_the_campaign_application_is_installed_as_an_entry_point():
+    application = installed_application()
+    assert application.name == "reentry" and application.write_report is write_report
+    assert application.noise_seeds == NOISE_SEEDS and application.history == HISTORY
+    assert application.variants(None) == {"scenario": ()}
+    assert list(application.variants(["INDI-TW", "INDI"])) == ["INDI-TW", "INDI"]
