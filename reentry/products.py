@@ -27,8 +27,9 @@ def law_title(code: object) -> str:
         return "" if code is None else str(code)
 
 
-def write_flight_products(result_dir: Path, results: Results, summary: dict) -> dict:
-    """Write ``result_dir``/*.png and return ``{"flight": metrics, "plots": [file names]}``."""
+def write_flight_products(result_dir: Path | None, results: Results, summary: dict) -> dict:
+    """Write ``result_dir``/*.png and return ``{"flight": metrics, "plots": [file names]}``
+    (no ``result_dir``, as in a campaign's flights: the metrics only, no plots)."""
     record = FlightRecord.from_results(results)
     parameters = summary.get("settings", {}).get("parameters", {})
     fault_time = fault_onset(parameters)
@@ -42,5 +43,6 @@ def write_flight_products(result_dir: Path, results: Results, summary: dict) -> 
     metrics = flight_metrics(record, fault_time, envelope, mission)
     title = f"{summary.get('name', 'flight')}: {law_title(parameters.get('controller.law'))} " \
             f"({summary.get('status', '')})"
-    plots = write_plots(Path(result_dir), {"": record}, fault_time, reference, title)
+    plots = [] if result_dir is None else write_plots(Path(result_dir), {"": record}, fault_time,
+                                                      reference, title)
     return {"flight": metrics, "plots": plots}
