@@ -13,11 +13,8 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import subprocess
 import sys
-import time
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 from hvfmu.control.laws import law_named, law_names
@@ -26,9 +23,8 @@ from orchestration.hooks import PrepareFailure, prepare
 from orchestration.results import read_csv
 from reentry.flight_plots import ReferenceTable, write_plots
 from reentry.flight_results import FlightRecord, fault_onset
+from reentry.flights import Flight, fly, law_overrides
 
-RUN_MODULE = "orchestration.run"
-"""What each run executes (``python -m orchestration.run``, the same as orchestration/run.py)."""
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 def _paper_gains() -> str:
@@ -69,15 +65,6 @@ example (the paper's Fig. 7, NDI-TW with K and 2K):
 """
 
 
-@dataclass(frozen=True)
-class RunSpec:
-    """One run of the comparison: its label, folder name and ``--set`` overrides."""
-
-    label: str
-    folder: str
-    sets: tuple[str, ...]
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="python -m reentry.compare", description=_DESCRIPTION.format(gains=_paper_gains()),
@@ -104,21 +91,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def run_specs(laws: Sequence[str], scales: Sequence[float]) -> list[RunSpec]:
-    """The runs for each law and gain scale (ValueError for an unknown law)."""
+def run_specs(scenario: Path, laws: Sequence[str], scales: Sequence[float]) -> list[Flight]:
+    """The flights of ``scenario`` for each law and gain scale (ValueError for an unknown law,
+    a scale that is not positive, or a repeated pair)."""
     specs = []
     for law in laws:
-        if law not in law_names():
-            raise ValueError(f"unknown law {law!r} (one of {', '.join(law_names())})")
         for scale in scales:
-            if not scale > 0:
-                raise ValueError(f"gain scale {scale!r} must be positive")
-            suffix = "" if scale == 1 else f" {scale:g}K"
-            gains = law_named(law).paper_gains
-            sets = (f"controller.law={law}",
-                    *(f"controller.{name}={scale * value!r}"
-                      for name, value in gains._asdict().items()))
-            specs.append(RunSpec(law + suffix, (law + suffix).replace(" ", "-"), sets))
+            label = law + ("" if scale == 1 else f" {scale:g}K")
+            specs.append(Flight(label, label.replace(" ", "-"), scenario,
+                                law_overrides(law, scale)))
     if len({s.folder for s in specs}) != len(specs):
         raise ValueError("each law and gain scale may be given once")
     return specs
@@ -130,37 +111,6 @@ def scenario_name(path: Path) -> str:
     if path.suffix == ".ssp":
         return path.stem
     return (path.parent if path.suffix == ".ssd" else path).resolve().name
-
-
-def _command(scenario: Path, spec: RunSpec, out: Path, args: argparse.Namespace) -> list[str]:
-    command = [sys.executable, "-m", RUN_MODULE, str(scenario), "--no-build", "--quiet",
-               "--out", str(out)]
-    if args.stop_time is not None:
-        command += ["--stop-time", repr(args.stop_time)]
-    for item in (*spec.sets, *args.set):
-        command += ["--set", item]
-    return command
-
-
-def _run_all(scenario: Path, specs: list[RunSpec], out_dir: Path,
-             args: argparse.Namespace) -> dict[str, tuple[int, str]]:
-    """Run every spec (``--jobs`` at a time); each label's exit status and stderr."""
-    log = (lambda _line: None) if args.quiet else (lambda line: print(line, file=sys.stderr))
-    pending, running, done = list(specs), {}, {}
-    while pending or running:
-        while pending and len(running) < max(1, args.jobs):
-            spec = pending.pop(0)
-            log(f"compare: flying {spec.label}")
-            process = subprocess.Popen(_command(scenario, spec, out_dir / spec.folder, args),
-                                       stdout=subprocess.DEVNULL,
-                                       stderr=subprocess.PIPE, text=True)
-            running[spec.label] = (process, time.perf_counter())
-        label, (process, started) = next(iter(running.items()))
-        _, stderr = process.communicate()
-        del running[label]
-        done[label] = (process.returncode, stderr.strip())
-        log(f"compare: {label} exit {process.returncode} ({time.perf_counter() - started:.1f} s)")
-    return done
 
 
 def _row(label: str, folder: Path, status: int) -> dict[str, object]:
@@ -210,7 +160,7 @@ def write_tables(rows: list[dict[str, object]], out_dir: Path) -> str:
     return table
 
 
-def _overlay(out_dir: Path, specs: list[RunSpec], scenario_name: str) -> list[str]:
+def _overlay(out_dir: Path, specs: list[Flight], scenario_name: str) -> list[str]:
     """The runs' recorded flights drawn together."""
     runs, parameters = {}, {}
     for spec in specs:
@@ -237,8 +187,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exc:
         return int(exc.code or 0)
     try:
-        specs = run_specs(args.laws, args.gain_scales)
+        run_specs(args.scenario, args.laws, args.gain_scales)  # bad input before any build
         scenario = args.scenario if args.no_build else prepare(args.scenario)
+        specs = run_specs(scenario, args.laws, args.gain_scales)
     except (ValueError, ScenarioError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -249,7 +200,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     out_dir = args.out or Path("results") / f"{name}-compare"
     out_dir.mkdir(parents=True, exist_ok=True)
     try:
-        statuses = _run_all(scenario, specs, out_dir, args)
+        log = None if args.quiet else (lambda line: print(f"compare: {line}", file=sys.stderr))
+        statuses = fly(specs, out_dir, args.jobs, args.stop_time, args.set, log)
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

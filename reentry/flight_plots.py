@@ -38,7 +38,7 @@ Runs = Mapping[str, FlightRecord]
 _DPI = 120
 _BUCKETS = 4000
 """Lines longer than twice this are drawn as the min and max of this many time buckets."""
-_COMMAND_STYLE = {"color": "black", "linestyle": "--", "linewidth": 1.0}
+COMMAND_STYLE = {"color": "black", "linestyle": "--", "linewidth": 1.0}
 
 
 @dataclass(frozen=True)
@@ -122,11 +122,11 @@ def _thin(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate([x_pairs, x[used:]]), np.concatenate([y_pairs, y[used:]])
 
 
-def _line(ax: Axes, x: np.ndarray, y: np.ndarray, **style: object) -> None:
+def draw_line(ax: Axes, x: np.ndarray, y: np.ndarray, **style: object) -> None:
     ax.plot(*_thin(x, y), **style)
 
 
-def _figure(rows: int, cols: int, shared_time: bool, height: float = 8.0
+def figure_grid(rows: int, cols: int, shared_time: bool, height: float = 8.0
             ) -> tuple[Figure, np.ndarray]:
     """A figure 11 in wide with a fixed grid of panels (a fixed layout draws several times
     faster than matplotlib's constrained layout)."""
@@ -141,16 +141,19 @@ def _label(label: str, fallback: str) -> str:
     return label or fallback
 
 
-def _mark_fault(ax: Axes, fault_time: float | None) -> None:
+def mark_fault(ax: Axes, fault_time: float | None) -> None:
     if fault_time is not None:
         ax.axvline(fault_time, color="tab:red", linestyle=":", linewidth=1.0, label="fault")
 
 
-def _finish(fig: Figure, axes: np.ndarray, title: str, legends: str = "all") -> None:
+def finish(fig: Figure, axes: np.ndarray, title: str, legends: str = "all") -> None:
     """Grid every panel; a legend on every panel (``"all"``) or only the first (``"first"``)."""
     for index, ax in enumerate(axes.flat):
         ax.grid(True, linewidth=0.4, alpha=0.6)
-        ax.ticklabel_format(useOffset=False)
+        linear = [name for name, scale in (("x", ax.get_xscale()), ("y", ax.get_yscale()))
+                  if scale == "linear"]
+        if linear:  # a log axis has no offset to switch off
+            ax.ticklabel_format(axis="both" if len(linear) == 2 else linear[0], useOffset=False)
         if (legends == "all" or index == 0) and ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize="x-small", loc="upper right")  # "best" scans every point
     fig.suptitle(title, fontsize="medium")
@@ -160,28 +163,28 @@ def attitude_figure(runs: Runs, fault_time: float | None, title: str) -> Figure 
     """Attitude against the commands (left) and the tracking errors (right), in deg."""
     if not any(r.attitude is not None for r in runs.values()):
         return None
-    fig, axes = _figure(3, 2, shared_time=True, height=8)
+    fig, axes = figure_grid(3, 2, shared_time=True, height=8)
     commanded = next((r for r in runs.values() if r.commands is not None), None)
     for row, angle in enumerate(ANGLES):
         left, right = axes[row]
         for label, record in runs.items():
             if record.attitude is not None:
-                _line(left, record.time, np.degrees(record.attitude[:, row]), linewidth=1.0,
+                draw_line(left, record.time, np.degrees(record.attitude[:, row]), linewidth=1.0,
                           label=_label(label, angle))
             errors = record.errors
             if errors is not None:
-                _line(right, record.time, np.degrees(errors[:, row]), linewidth=1.0,
+                draw_line(right, record.time, np.degrees(errors[:, row]), linewidth=1.0,
                            label=_label(label, f"{angle} error"))
         if commanded is not None:
-            _line(left, commanded.time, np.degrees(commanded.commands[:, row]), **_COMMAND_STYLE,
+            draw_line(left, commanded.time, np.degrees(commanded.commands[:, row]), **COMMAND_STYLE,
                       label=f"{angle}_c")
         for ax in (left, right):
-            _mark_fault(ax, fault_time)
+            mark_fault(ax, fault_time)
         left.set_ylabel(f"{angle} [deg]")
         right.set_ylabel(f"{angle} - {angle}_c [deg]")
     axes[-1, 0].set_xlabel("time [s]")
     axes[-1, 1].set_xlabel("time [s]")
-    _finish(fig, axes, f"{title}: attitude tracking")
+    finish(fig, axes, f"{title}: attitude tracking")
     return fig
 
 
@@ -191,23 +194,23 @@ def fins_figure(runs: Runs, fault_time: float | None, title: str) -> Figure | No
                for r in runs.values()):
         return None
     single = len(runs) == 1
-    fig, axes = _figure(4, 1, shared_time=True, height=8)
+    fig, axes = figure_grid(4, 1, shared_time=True, height=8)
     for index, fin in enumerate(FINS):
         ax = axes[index, 0]
         for label, record in runs.items():
             if record.fin_commands is not None:
-                _line(ax, record.time, np.degrees(record.fin_commands[:, index]), linewidth=0.8,
+                draw_line(ax, record.time, np.degrees(record.fin_commands[:, index]), linewidth=0.8,
                         label=_label(label, "command"))
             if single and record.fin_positions is not None:
-                _line(ax, record.time, np.degrees(record.fin_positions[:, index]), linewidth=0.8,
+                draw_line(ax, record.time, np.degrees(record.fin_positions[:, index]), linewidth=0.8,
                         label="measured position")
             if single and record.fin_effective is not None:
-                _line(ax, record.time, np.degrees(record.fin_effective[:, index]), linewidth=0.8,
+                draw_line(ax, record.time, np.degrees(record.fin_effective[:, index]), linewidth=0.8,
                         linestyle="--", label="effective")
-        _mark_fault(ax, fault_time)
+        mark_fault(ax, fault_time)
         ax.set_ylabel(f"delta_{fin} [deg]\n{FIN_NAMES[index]}", fontsize="small")
     axes[-1, 0].set_xlabel("time [s]")
-    _finish(fig, axes, f"{title}: fin deflections", legends="first")
+    finish(fig, axes, f"{title}: fin deflections", legends="first")
     return fig
 
 
@@ -226,7 +229,7 @@ def _reference_line(ax: Axes, reference: ReferenceTable | None, span: tuple[floa
     time = reference.columns["time"]
     rows = (time >= span[0]) & (time <= span[1])
     ax.plot(reference.columns[x][rows] * scale_x, reference.columns[y][rows] * scale_y,
-            **_COMMAND_STYLE, label="reference")
+            **COMMAND_STYLE, label="reference")
 
 
 def trajectory_figure(runs: Runs, reference: ReferenceTable | None,
@@ -237,11 +240,11 @@ def trajectory_figure(runs: Runs, reference: ReferenceTable | None,
     if not any(r.trajectory for r in runs.values()):
         return None
     span = _span(runs)
-    fig, axes = _figure(2, 2, shared_time=False, height=8)
+    fig, axes = figure_grid(2, 2, shared_time=False, height=8)
     for ax, (name, ylabel, scale) in zip(axes.flat, panels, strict=False):
         for label, record in runs.items():
             if name in record.trajectory:
-                _line(ax, record.time, record.trajectory[name] * scale, linewidth=1.0,
+                draw_line(ax, record.time, record.trajectory[name] * scale, linewidth=1.0,
                         label=_label(label, "flight"))
         _reference_line(ax, reference, span, "time", name, 1.0, scale)
         ax.set_xlabel("time [s]")
@@ -257,7 +260,7 @@ def trajectory_figure(runs: Runs, reference: ReferenceTable | None,
     _reference_line(track, reference, span, "lon", "lat", deg, deg)
     track.set_xlabel("longitude [deg]")
     track.set_ylabel("latitude [deg]")
-    _finish(fig, axes, f"{title}: trajectory")
+    finish(fig, axes, f"{title}: trajectory")
     return fig
 
 
@@ -272,11 +275,11 @@ def loads_figure(runs: Runs, reference: ReferenceTable | None, title: str) -> Fi
     if not any(name in r.trajectory for r in runs.values() for name, *_ in panels):
         return None
     span = _span(runs)
-    fig, axes = _figure(3, 1, shared_time=True, height=8)
+    fig, axes = figure_grid(3, 1, shared_time=True, height=8)
     for ax, (name, ylabel, scale, limit) in zip(axes[:, 0], panels, strict=True):
         for label, record in runs.items():
             if name in record.trajectory:
-                _line(ax, record.time, record.trajectory[name] * scale, linewidth=1.0,
+                draw_line(ax, record.time, record.trajectory[name] * scale, linewidth=1.0,
                       label=_label(label, "flight"))
         _reference_line(ax, reference, span, "time", name, 1.0, scale)
         ax.axhline(limit * scale, color="tab:red", linewidth=1.0, label="limit")
@@ -285,7 +288,7 @@ def loads_figure(runs: Runs, reference: ReferenceTable | None, title: str) -> Fi
                        linewidth=1.0, label="paper's limit")
         ax.set_ylabel(ylabel)
     axes[-1, 0].set_xlabel("time [s]")
-    _finish(fig, axes, f"{title}: path constraints")
+    finish(fig, axes, f"{title}: path constraints")
     return fig
 
 
@@ -293,16 +296,16 @@ def residual_figure(runs: Runs, fault_time: float | None, title: str) -> Figure 
     """The norm of the controller's uncertainty-residual estimate."""
     if not any(r.residual_norm is not None for r in runs.values()):
         return None
-    fig, axes = _figure(1, 1, shared_time=False, height=4)
+    fig, axes = figure_grid(1, 1, shared_time=False, height=4)
     ax = axes[0, 0]
     for label, record in runs.items():
         if record.residual_norm is not None:
-            _line(ax, record.time, record.residual_norm, linewidth=0.8,
+            draw_line(ax, record.time, record.residual_norm, linewidth=0.8,
                     label=_label(label, "residual norm"))
-    _mark_fault(ax, fault_time)
+    mark_fault(ax, fault_time)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("|residual| [rad/s^2]")
-    _finish(fig, axes, f"{title}: uncertainty residual")
+    finish(fig, axes, f"{title}: uncertainty residual")
     return fig
 
 

@@ -102,7 +102,7 @@ class FlightRecord:
 
 
 @dataclass(frozen=True)
-class _HarnessMetrics:
+class RecordedMetrics:
     """The fields :class:`~hvfmu.closed_loop.FlightResult`'s metric methods read, so that its
     definitions of RMS, peak and chattering serve the recorded columns too."""
 
@@ -158,7 +158,7 @@ def _degrees(values: np.ndarray) -> dict[str, float]:
     return {name: math.degrees(float(v)) for name, v in zip(ANGLES, values, strict=True)}
 
 
-def _window_metrics(metrics: _HarnessMetrics, start: float) -> dict | None:
+def _window_metrics(metrics: RecordedMetrics, start: float) -> dict | None:
     """RMS/peak errors [deg] and chattering [deg/s] of the rows with t >= start."""
     rows = int(np.count_nonzero(metrics.window(start)))
     if rows == 0:
@@ -175,7 +175,7 @@ def _window_metrics(metrics: _HarnessMetrics, start: float) -> dict | None:
 def flight_metrics(record: FlightRecord, fault_time: float | None = None,
                    envelope: Envelope | None = None) -> dict:
     """The metrics of the module docstring as a JSON-ready dict."""
-    metrics = _HarnessMetrics(record.time, record.errors, record.fin_commands)
+    metrics = RecordedMetrics(record.time, record.errors, record.fin_commands)
     start = float(record.time[0])
     after = None if fault_time is None else _window_metrics(metrics, fault_time)
     out: dict[str, object] = {
