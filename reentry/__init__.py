@@ -9,5 +9,7 @@ and its FMUs (:mod:`fmus`) to fly the paper's scenarios.
   paper-style plots; :mod:`reentry.products`: the master's post-processing hook (entry point
   ``orchestration.postprocess``);
 - :mod:`reentry.compare`: ``python -m reentry.compare``, one scenario flown by several laws;
+  :mod:`reentry.paper`: ``python -m reentry.paper``, every case of the paper, its figures and
+  its claims judged from the flights; both fly through :mod:`reentry.flights`;
 - :mod:`reentry.harness`: the plain-Python closed loop configured from a run's parameters.
 """

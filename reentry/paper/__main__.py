@@ -50,6 +50,11 @@ def build_parser() -> argparse.ArgumentParser:
                         help="flights at the same time (default: one per core)")
     parser.add_argument("--stop-time", type=float, metavar="T",
                         help="stop every flight at T s (default: the scenarios' full flight)")
+    parser.add_argument("--scenarios", type=Path, default=SSP_DIR, metavar="DIR",
+                        help="folder of the scenario archives <name>.ssp (default: ssp/)")
+    parser.add_argument("--no-build", action="store_true",
+                        help="fly the archives as they are (no prepare hooks: no FMU build, no "
+                             "packing)")
     parser.add_argument("--reuse", action="store_true",
                         help="keep the flights already completed in DIR, fly only the others")
     parser.add_argument("--quiet", action="store_true", help="no per-flight progress lines")
@@ -65,19 +70,32 @@ def _header(args: argparse.Namespace, seconds: float) -> list[str]:
             "(reentry/paper/claims.py states each threshold and its reason)."]
 
 
+def _archive(args: argparse.Namespace, name: str) -> Path:
+    """Scenario ``name``'s archive in ``--scenarios``, built and packed unless ``--no-build``."""
+    path = args.scenarios / f"{name}.ssp"
+    if not args.no_build:
+        return prepare(path)
+    if not path.is_file():
+        raise ScenarioError(f"{path}: no such archive (--no-build flies existing archives)")
+    return path
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Fly, judge, draw and write the report; returns the exit status (see ``--help``)."""
     try:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:
         return int(exc.code or 0)
-    if args.jobs < 1 or (args.stop_time is not None and not args.stop_time > 0):
-        print("error: --jobs must be at least 1 and --stop-time positive", file=sys.stderr)
+    if args.jobs < 1:
+        print(f"error: --jobs {args.jobs}: must be at least 1", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if args.stop_time is not None and not args.stop_time > 0:
+        print(f"error: --stop-time {args.stop_time!r}: must be positive", file=sys.stderr)
         return EXIT_BAD_INPUT
     log = None if args.quiet else (lambda line: print(f"paper: {line}", file=sys.stderr))
     started = time.perf_counter()
     try:
-        archives = {name: prepare(SSP_DIR / f"{name}.ssp") for name in SCENARIOS}
+        archives = {name: _archive(args, name) for name in SCENARIOS}
     except ScenarioError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

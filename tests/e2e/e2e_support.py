@@ -17,6 +17,7 @@ REPO = Path(__file__).resolve().parents[2]
 SSP_DIR = REPO / "ssp"
 RUN = REPO / "orchestration" / "run.py"
 COMPARE = ("-m", "reentry.compare")
+PAPER = ("-m", "reentry.paper")
 CATALOGUE = Catalogue.load()
 SCENARIOS = CATALOGUE.names
 """Every scenario of the catalogue (the tests derive their lists from it)."""

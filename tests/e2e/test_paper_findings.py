@@ -1,113 +1,78 @@
-"""The paper's qualitative findings (docs/control.md, "Full flights"), from full flights through
-the FMUs, the SSP scenarios and ``python -m reentry.compare``.
+"""The paper report (``python -m reentry.paper``) from full flights through the FMUs: its
+structure (every figure drawn and linked, every claim judged from the flights) and the paper's
+findings this project reproduces, read from the report's own verdicts (docs/scenarios.md, "The
+paper, figure by figure").
 
-"Tracks" means: the flight reaches the end of the reference trajectory inside the aerodynamic
-database's range with RMS alpha, beta and sigma errors below :data:`TRACKING_RMS_DEG`; "fails" is
-the opposite. Error comparisons use the RMS over the whole flight (after the fault for the fault
-case), angle by angle.
+The verdicts' definitions and thresholds are in :mod:`reentry.paper.claims`; their logic is tested
+on synthetic flights in tests/reentry/test_paper_claims.py. Here the real flights decide.
 """
 
 from __future__ import annotations
 
-import csv
+import json
 from pathlib import Path
 
 import pytest
 
-from tests.e2e.e2e_support import COMPARE, RUN, run_cli, summary_of
+from reentry.paper.cases import CASES
+from reentry.paper.claims import CLAIMS, HOLDS, NOT_MEASURED, VERDICTS
+from reentry.paper.report import FIGURES
+from tests.e2e.e2e_support import PAPER, run_cli
 
 pytestmark = pytest.mark.slow
 
-TRACKING_RMS_DEG = 2.0
-"""An RMS attitude error a fifth of the reference's 5-15 deg alpha corridor: above it the
-vehicle no longer flies the planned trajectory."""
-ANGLES = ("alpha", "beta", "sigma")
-LAWS = ("NDI-TW", "INDI-TW", "INDI")
-FULL_FLIGHT_TIMEOUT = 1800.0
-
-
-def _table(out: Path) -> dict[str, dict[str, str]]:
-    with open(out / "metrics.csv", encoding="utf-8", newline="") as stream:
-        return {row["run"]: row for row in csv.DictReader(stream)}
-
-
-def _compare(archive: Path, out: Path) -> dict[str, dict[str, str]]:
-    done = run_cli(COMPARE, archive, "--no-build", "--quiet", "--jobs", 2, "--out", out,
-                   timeout=FULL_FLIGHT_TIMEOUT)
-    assert done.returncode in (0, 1), done.stderr
-    return _table(out)
-
-
-def _rms(row: dict[str, str], angle: str, window: str = "") -> float:
-    return float(row[f"{window}rms_{angle}_deg"])
-
-
-def _tracks(row: dict[str, str], window: str = "") -> bool:
-    return (row["status"] == "completed" and not row["left_envelope_at_s"]
-            and all(_rms(row, a, window) < TRACKING_RMS_DEG for a in ANGLES))
+REPORT_TIMEOUT = 3600.0
+"""17 full flights, two at a time, on a loaded 2-core machine."""
 
 
 @pytest.fixture(scope="module")
-def flights(archives, tmp_path_factory) -> dict[str, dict[str, dict[str, str]]]:
-    """Full flights: three laws on nominal, disturbance-0.1 and fault; ndi-tw-2k and
-    fault-noise as the scenarios define them."""
-    out = tmp_path_factory.mktemp("findings")
-    tables = {name: _compare(archives[name], out / name)
-              for name in ("nominal", "disturbance-0.1", "fault")}
-    for name in ("ndi-tw-2k", "fault-noise"):
-        done = run_cli(RUN, archives[name], "--no-build", "--quiet", "--out", out / name,
-                       timeout=FULL_FLIGHT_TIMEOUT)
-        assert done.returncode in (0, 1), done.stderr
-        flight = summary_of(out / name)
-        row = {"status": flight["status"],
-               "left_envelope_at_s": flight["flight"]["left_envelope_at_s"] or "",
-               "chattering_deg_per_s": flight["flight"]["overall"]["chattering_deg_per_s"]}
-        for window, prefix in (("overall", ""), ("after_fault", "after_fault_")):
-            for angle, value in (flight["flight"][window] or {}).get("rms_error_deg",
-                                                                     {}).items():
-                row[f"{prefix}rms_{angle}_deg"] = value
-        tables[name] = {"scenario": {k: str(v) for k, v in row.items()}}
-    return tables
+def report(archives, tmp_path_factory) -> Path:
+    """The report's folder, flown once from the session's archives."""
+    out = tmp_path_factory.mktemp("paper")
+    folder = next(iter(archives.values())).parent
+    done = run_cli(PAPER, "--scenarios", folder, "--no-build", "--jobs", 2, "--quiet",
+                   "--out", out, timeout=REPORT_TIMEOUT)
+    assert done.returncode == 0, done.stderr
+    return out
 
 
-def test_all_three_laws_track_in_the_nominal_case_indi_slightly_worse(flights):
-    nominal = flights["nominal"]
-    assert all(_tracks(nominal[law]) for law in LAWS)
-    worse = sum(_rms(nominal["INDI"], a) for a in ANGLES)
-    assert worse > sum(_rms(nominal["INDI-TW"], a) for a in ANGLES)
+@pytest.fixture(scope="module")
+def verdicts(report) -> dict[str, dict]:
+    claims = json.loads((report / "claims.json").read_text(encoding="utf-8"))
+    return {claim["ident"]: claim for claim in claims}
 
 
-def test_with_d_bar_0_1_indi_tw_has_the_smallest_errors_and_indi_stays_stable(flights):
-    disturbed = flights["disturbance-0.1"]
-    assert _tracks(disturbed["INDI-TW"]) and _tracks(disturbed["INDI"])
-    for angle in ANGLES:
-        best = _rms(disturbed["INDI-TW"], angle)
-        assert best < _rms(disturbed["NDI-TW"], angle) and best < _rms(disturbed["INDI"], angle)
+def test_every_figure_is_drawn_and_linked_and_every_flight_reported(report):
+    text = (report / "report.md").read_text(encoding="utf-8")
+    for figure in FIGURES:
+        assert (report / figure.file).stat().st_size > 10_000, figure.file
+        assert f"]({figure.file})" in text
+    for case in CASES:
+        assert f"| {case.key} | completed |" in text
+
+
+def test_every_claim_is_judged_from_the_flights(verdicts, report):
+    text = (report / "report.md").read_text(encoding="utf-8")
+    assert list(verdicts) == [ident for ident, *_ in CLAIMS]
+    for ident, claim in verdicts.items():
+        assert claim["verdict"] in VERDICTS and claim["verdict"] != NOT_MEASURED, ident
+        assert claim["measured"], ident
+        assert claim["verdict"] == HOLDS or claim["reason"], ident
+        assert f"| {ident} |" in text
+
+
+REPRODUCED = ("N1", "N2", "N3", "N4", "N5", "D2", "D3", "D5", "F1", "F2", "F3", "F4", "F6",
+              "F7", "Z1")
+"""The paper's findings this project reproduces (docs/scenarios.md lists the others and why)."""
+
+
+@pytest.mark.parametrize("ident", REPRODUCED)
+def test_the_paper_finding_holds(verdicts, ident):
+    claim = verdicts[ident]
+    assert claim["verdict"] == HOLDS, f"{ident}: {claim['measured']} ({claim['reason']})"
 
 
 @pytest.mark.xfail(strict=True, reason="our NDI-TW stays bounded at d_bar = 0.1 (larger errors "
                    "than INDI-TW, still inside the tracking bound): see docs/scenarios.md")
-def test_with_d_bar_0_1_ndi_tw_fails_to_track(flights):
-    assert not _tracks(flights["disturbance-0.1"]["NDI-TW"])
-
-
-def test_ndi_tw_with_doubled_gains_tracks_better_but_chatters(flights):
-    single, doubled = flights["disturbance-0.1"]["NDI-TW"], flights["ndi-tw-2k"]["scenario"]
-    for angle in ANGLES:
-        assert _rms(doubled, angle) < _rms(single, angle)
-    assert float(doubled["chattering_deg_per_s"]) > float(single["chattering_deg_per_s"])
-
-
-def test_with_the_fault_ndi_tw_fails_while_indi_and_indi_tw_recover(flights):
-    fault = flights["fault"]
-    after = "after_fault_"
-    assert not _tracks(fault["NDI-TW"], after)
-    assert _tracks(fault["INDI-TW"], after) and _tracks(fault["INDI"], after)
-    for angle in ANGLES:
-        assert _rms(fault["INDI-TW"], angle, after) < _rms(fault["INDI"], angle, after)
-    assert float(fault["NDI-TW"]["rms_residual_rad_per_s2"]) > float(
-        fault["INDI-TW"]["rms_residual_rad_per_s2"])
-
-
-def test_with_noise_and_the_filter_indi_tw_still_tracks(flights):
-    assert _tracks(flights["fault-noise"]["scenario"], "after_fault_")
+def test_with_d_bar_0_1_ndi_tw_fails_to_track(verdicts):
+    assert verdicts["D4"]["verdict"] == HOLDS
