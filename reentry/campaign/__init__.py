@@ -8,7 +8,7 @@ report (:mod:`reentry.campaign.report`).
 
 from __future__ import annotations
 
-from hvfmu.control.laws import law_named, law_names
+from reentry.flights import law_overrides
 from reentry.campaign.report import write_report
 
 NOISE_SEEDS = ("vehicle.seed", "actuator.seed")
@@ -25,11 +25,7 @@ loads, altitude, speed and Mach, the controller's residual."""
 
 def variant(name: str) -> tuple[str, ...]:
     """``controller.law`` and the law's paper gains (ValueError for an unknown law)."""
-    if name not in law_names():
-        raise ValueError(f"unknown law {name!r} (one of {', '.join(law_names())})")
-    gains = law_named(name).paper_gains
-    return (f"controller.law={name}",
-            *(f"controller.{k}={v!r}" for k, v in gains._asdict().items()))
+    return law_overrides(name)
 
 
 __all__ = ["HISTORY", "NOISE_SEEDS", "variant", "write_report"]
