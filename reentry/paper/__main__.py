@@ -17,7 +17,12 @@ from orchestration.hooks import PrepareFailure, prepare
 from reentry.flights import fly
 from reentry.paper.cases import CASES, SCENARIOS, read_flights
 from reentry.paper.claims import judge_all
-from reentry.paper.report import write_figures, write_report
+from reentry.paper.report import (
+    campaign_section,
+    finished_campaign,
+    write_figures,
+    write_report,
+)
 
 SSP_DIR = Path(__file__).resolve().parents[2] / "ssp"
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -57,6 +62,10 @@ def build_parser() -> argparse.ArgumentParser:
                              "packing)")
     parser.add_argument("--reuse", action="store_true",
                         help="keep the flights already completed in DIR, fly only the others")
+    parser.add_argument("--campaign", type=Path, action="append", default=[], metavar="DIR",
+                        help="a finished campaign's folder (orchestration/campaign.py): its "
+                             "envelopes drawn beside the single flights of its scenario "
+                             "(repeatable)")
     parser.add_argument("--quiet", action="store_true", help="no per-flight progress lines")
     return parser
 
@@ -95,6 +104,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     log = None if args.quiet else (lambda line: print(f"paper: {line}", file=sys.stderr))
     started = time.perf_counter()
     try:
+        for folder in args.campaign:
+            finished_campaign(folder)
         archives = {name: _archive(args, name) for name in SCENARIOS}
     except ScenarioError as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -121,8 +132,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     flights = read_flights(args.out)
     verdicts = judge_all(flights)
     drawn = write_figures(flights, args.out)
+    try:
+        extra = [line for folder in args.campaign
+                 for line in campaign_section(args.out, flights, folder)]
+    except ScenarioError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     report = write_report(args.out, flights, verdicts, drawn,
-                          _header(args, time.perf_counter() - started))
+                          _header(args, time.perf_counter() - started), extra)
     print(report)
     complete = all(case.key in flights and flights[case.key].status == "completed"
                    for case in CASES)

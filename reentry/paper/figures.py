@@ -15,11 +15,13 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from hvfmu.actuators import FIN_NAMES
 from hvfmu.allocation import fins_to_axes
+from reentry.campaign.figures import envelope
 from reentry.flight_plots import COMMAND_STYLE, ReferenceTable, draw_line, figure_grid, finish
 from reentry.flight_results import ANGLES, FlightRecord
 from reentry.paper.cases import Flown
@@ -251,3 +253,32 @@ def save(figure: Figure, path: Path) -> str:
     """Write ``figure`` as PNG; returns the file name."""
     figure.savefig(path, dpi=_DPI)
     return path.name
+
+
+def envelopes_beside_flights(flights: Sequence[Flown], histories: pd.DataFrame,
+                             title: str) -> Figure:
+    """Each law's campaign envelope of the tracking errors (P1-P99 band and median across the
+    dispersed flights, :func:`reentry.campaign.figures.envelope`) beside its single flight."""
+    fig, axes = figure_grid(3, 1, shared_time=True, height=8.0)
+    variants = set(histories["variant"]) if len(histories) else set()
+    for row, angle in enumerate(ANGLES):
+        ax = axes[row, 0]
+        error = histories[f"vehicle.{angle}"] - histories[f"reference.{angle}_c"] \
+            if len(histories) else None
+        for flight in flights:
+            law, colour = flight.case.label, COLOURS.get(flight.case.label)
+            if error is not None and law in variants:
+                times, (low, median, high) = envelope(histories, law, error)
+                ax.fill_between(times, np.degrees(low), np.degrees(high), color=colour,
+                                alpha=0.2, linewidth=0)
+                ax.plot(times, np.degrees(median), color=colour, linestyle="--",
+                        linewidth=0.9, label=f"{law} campaign P50 (P1-P99)")
+            draw_line(ax, flight.record.time, np.degrees(flight.record.errors[:, row]),
+                      linewidth=0.9, color=colour, label=f"{law} single flight")
+        _limits(ax, [(f.record.time, np.degrees(f.record.errors[:, row])) for f in flights],
+                (float(flights[0].record.time[0]), float(flights[0].record.time[-1])),
+                log=False, clip=True)
+        ax.set_ylabel(f"{angle} - {angle}_c [deg]", fontsize="small")
+    axes[-1, 0].set_xlabel("time [s]")
+    finish(fig, axes, title, legends="first")
+    return fig

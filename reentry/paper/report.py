@@ -12,6 +12,9 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from orchestration.campaigns.manifest import read_manifest
+from orchestration.campaigns.results import load_campaign
+from orchestration.errors import ScenarioError
 from reentry.flight_plots import ReferenceTable
 from reentry.paper import figures
 from reentry.paper.cases import CASES, LAWS, Flown
@@ -167,8 +170,37 @@ def claims_table(verdicts: Sequence[Verdict]) -> list[str]:
     return lines
 
 
+def finished_campaign(folder: Path) -> dict:
+    """The manifest of the finished campaign in ``folder`` (ScenarioError when there is none)."""
+    manifest = read_manifest(folder)
+    if manifest is None or not (folder / "runs.parquet").is_file():
+        raise ScenarioError(f"{folder}: no finished campaign (manifest.json and runs.parquet)")
+    return manifest
+
+
+def campaign_section(out_dir: Path, flights: Mapping[str, Flown], folder: Path) -> list[str]:
+    """Markdown of a campaign's envelopes beside the single flights of its scenario (the
+    figure ``campaign-<scenario>-errors.png``); ScenarioError when ``folder`` holds none."""
+    manifest = finished_campaign(folder)
+    campaign = load_campaign(folder, manifest)
+    scenario = Path(str(manifest["scenario"])).stem
+    singles = [flights[f"{scenario}/{law}"] for law in LAWS if f"{scenario}/{law}" in flights]
+    lines = [f"## Under dispersions: the campaign in `{folder}`", "",
+             f"{len(campaign.runs)} flights of `{scenario}` with the dispersions of "
+             f"`{manifest.get('dispersions', '')}` (its own report: `{folder / 'report.md'}`)."]
+    if not singles or campaign.histories.empty:
+        return [*lines, "", f"No envelope drawn: no single flight of {scenario} or no "
+                "histories in the campaign.", ""]
+    name = f"campaign-{scenario}-errors.png"
+    figures.save(figures.envelopes_beside_flights(
+        singles, campaign.histories, f"{scenario}: tracking errors, campaign envelopes "
+        "beside the single flights"), out_dir / name)
+    return [*lines, "", f"![{scenario} under dispersions]({name})", ""]
+
+
 def write_report(out_dir: Path, flights: Mapping[str, Flown], verdicts: Sequence[Verdict],
-                 figures_written: Mapping[str, str | None], header: Sequence[str]) -> Path:
+                 figures_written: Mapping[str, str | None], header: Sequence[str],
+                 extra: Sequence[str] = ()) -> Path:
     """Write ``report.md`` and ``claims.json`` into ``out_dir``; returns the report's path."""
     (out_dir / "claims.json").write_text(
         json.dumps([asdict(v) for v in verdicts], indent=1) + "\n", encoding="utf-8")
@@ -184,7 +216,7 @@ def write_report(out_dir: Path, flights: Mapping[str, Flown], verdicts: Sequence
              "the attitude error norm back within 10 % of its excursion above the level before "
              "the fault, for a second.", "",
              *fault_table(flights), "",
-             "## The flights", "", *case_table(flights), "", "## Figures", ""]
+             "## The flights", "", *case_table(flights), "", *extra, "## Figures", ""]
     for spec in FIGURES:
         reason = figures_written.get(spec.file)
         lines += [f"### {spec.caption}", ""]

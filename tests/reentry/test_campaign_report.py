@@ -92,7 +92,7 @@ def test_the_report_states_rates_intervals_and_replays_the_worst(tmp_path):
 
 
 def test_a_variant_is_the_law_with_its_paper_gains():
-    assert variant("INDI") == ("controller.law=INDI", "controller.k1=0.0", "controller.k2=0.0",
+    assert variant("INDI") == ("controller.law=3", "controller.k1=0.0", "controller.k2=0.0",
                                "controller.k3=2.2", "controller.k4=2.0")
     with pytest.raises(ValueError, match="unknown law 'PID'"):
         variant("PID")
