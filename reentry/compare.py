@@ -23,7 +23,7 @@ from orchestration.hooks import PrepareFailure, prepare
 from orchestration.results import read_csv
 from reentry.flight_plots import ReferenceTable, write_plots
 from reentry.flight_results import FlightRecord, fault_onset
-from reentry.flights import Flight, fly, law_overrides
+from reentry.flights import Flight, fly, law_overrides, report_outcomes
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
@@ -205,13 +205,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-    for label, (status, stderr) in statuses.items():
-        if status == EXIT_BAD_INPUT:
-            print(stderr.splitlines()[-1] if stderr else f"error: run {label}: bad input",
-                  file=sys.stderr)
-            return EXIT_BAD_INPUT
-        if status != EXIT_OK and stderr:
-            print(f"{label}: {stderr.splitlines()[-1]}", file=sys.stderr)
+    if report_outcomes(statuses):
+        return EXIT_BAD_INPUT
     rows = [_row(s.label, out_dir / s.folder, statuses[s.label][0]) for s in specs]
     print(write_tables(rows, out_dir), end="")
     _overlay(out_dir, specs, name)

@@ -77,3 +77,21 @@ def fly(flights: Sequence[Flight], out_dir: Path, jobs: int = 1, stop_time: floa
         done[label] = (process.returncode, stderr.strip())
         say(f"{label}: exit {process.returncode} ({time.perf_counter() - started:.1f} s)")
     return done
+
+
+EXIT_OK, EXIT_BAD_INPUT = 0, 2
+"""run.py's exit statuses that :func:`report_outcomes` tells apart."""
+
+
+def report_outcomes(statuses: dict[str, tuple[int, str]]) -> bool:
+    """Print, on stderr, the last line of every flight that did not complete; True when a flight
+    was refused as bad input (then only that flight's line is printed)."""
+    for label, (status, stderr) in statuses.items():
+        if status == EXIT_BAD_INPUT:
+            print(stderr.splitlines()[-1] if stderr else f"error: {label}: bad input",
+                  file=sys.stderr)
+            return True
+    for label, (status, stderr) in statuses.items():
+        if status != EXIT_OK and stderr:
+            print(f"{label}: {stderr.splitlines()[-1]}", file=sys.stderr)
+    return False

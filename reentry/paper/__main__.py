@@ -14,7 +14,7 @@ from pathlib import Path
 
 from orchestration.errors import ScenarioError
 from orchestration.hooks import PrepareFailure, prepare
-from reentry.flights import fly
+from reentry.flights import fly, report_outcomes
 from reentry.paper.cases import CASES, SCENARIOS, read_flights
 from reentry.paper.claims import judge_all
 from reentry.paper.report import (
@@ -122,13 +122,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-    for label, (status, stderr) in statuses.items():
-        if status == EXIT_BAD_INPUT:
-            print(stderr.splitlines()[-1] if stderr else f"error: {label}: bad input",
-                  file=sys.stderr)
-            return EXIT_BAD_INPUT
-        if status != EXIT_OK and stderr:
-            print(f"{label}: {stderr.splitlines()[-1]}", file=sys.stderr)
+    if report_outcomes(statuses):
+        return EXIT_BAD_INPUT
     flights = read_flights(args.out)
     verdicts = judge_all(flights)
     drawn = write_figures(flights, args.out)
