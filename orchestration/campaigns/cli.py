@@ -169,8 +169,11 @@ class _Prepared:
             if not (args.resume or args.report_only):
                 raise ScenarioError(f"{self.folder}: holds a campaign already: give --resume "
                                     "to complete it, or another --out")
-            if recorded is not None:
-                check_resumable(recorded, self.manifest, self.folder)
+            if recorded is not None:  # a report flies nothing: rebuilt FMUs may report
+                check_resumable(recorded, self.manifest, self.folder,
+                                ("scenario_digest",) if args.report_only else ())
+                if args.report_only:
+                    self.manifest = recorded
 
 
 def write_tables(prepared: _Prepared) -> None:

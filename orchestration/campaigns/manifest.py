@@ -89,10 +89,11 @@ def read_manifest(folder: Path) -> dict | None:
     return json.loads(path.read_text(encoding="utf-8"))
 
 
-def check_resumable(recorded: dict, current: dict, folder: Path) -> None:
-    """ScenarioError naming the first plan entry that differs."""
+def check_resumable(recorded: dict, current: dict, folder: Path,
+                    ignore: Sequence[str] = ()) -> None:
+    """ScenarioError naming the first plan entry that differs (but those in ``ignore``)."""
     for key in PLAN_KEYS:
-        if recorded.get(key) != current.get(key):
+        if key not in ignore and recorded.get(key) != current.get(key):
             raise ScenarioError(f"{folder / MANIFEST}: cannot resume: {key} differs from the "
                                 f"recorded campaign ({recorded.get(key)!r} there, "
                                 f"{current.get(key)!r} now)")

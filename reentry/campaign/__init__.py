@@ -8,8 +8,8 @@ report (:mod:`reentry.campaign.report`).
 
 from __future__ import annotations
 
-from reentry.flights import law_overrides
 from reentry.campaign.report import write_report
+from reentry.flights import law_overrides
 
 NOISE_SEEDS = ("vehicle.seed", "actuator.seed")
 """The sensor-noise and fin-measurement-noise seeds: each run gets its own."""

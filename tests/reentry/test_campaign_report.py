@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from hvfmu.control.laws import law_named
 from orchestration.campaigns.application import installed_application
 from orchestration.campaigns.results import FLIGHT_COLUMNS, Campaign
 from orchestration.campaigns.stats import clopper_pearson
@@ -92,8 +93,8 @@ def test_the_report_states_rates_intervals_and_replays_the_worst(tmp_path):
 
 
 def test_a_variant_is_the_law_with_its_paper_gains():
-    assert variant("INDI") == ("controller.law=INDI", "controller.k1=0.0", "controller.k2=0.0",
-                               "controller.k3=2.2", "controller.k4=2.0")
+    assert variant("INDI") == (f"controller.law={law_named('INDI').code}", "controller.k1=0.0",
+                               "controller.k2=0.0", "controller.k3=2.2", "controller.k4=2.0")
     with pytest.raises(ValueError, match="unknown law 'PID'"):
         variant("PID")
 
