@@ -21,6 +21,7 @@ from fmus.models import all_sources
 from hvfmu.actuators import ActuatorBank, ActuatorParams
 from hvfmu.aero.database import AeroDatabase
 from hvfmu.dynamics.vehicle import Vehicle, VehicleParams
+from hvfmu.guidance.entry_guidance import EntryGuidance, GuidanceParams, GuidanceSchedule
 from hvfmu.guidance.reference import ReferenceTrajectory
 
 START = 114.0
@@ -43,6 +44,12 @@ def _reference(overrides: dict, _: AeroDatabase) -> list[float]:
     return list(ReferenceTrajectory.load(None, overrides.get("time_shift", 0.0)).evaluate(START))
 
 
+def _guidance(overrides: dict, database: AeroDatabase) -> list[float]:
+    params = GuidanceParams(**overrides)
+    guidance = EntryGuidance(params, GuidanceSchedule.load(None, database, params))
+    return [*guidance.commands(), 0.0]  # the commands of the reference's start, not complete
+
+
 def _controller(_: dict, __: AeroDatabase) -> list[float]:
     return [0.0] * 8  # no sample before the first step: commands, errors and residual are 0
 
@@ -50,8 +57,8 @@ def _controller(_: dict, __: AeroDatabase) -> list[float]:
 @dataclass(frozen=True)
 class Case:
     """An FMU, a parameter set before Initialization Mode and one set in it (each changing the
-    initial outputs, except the controller's, which are 0 for any parameters), an invalid
-    value, and the plain component's initial outputs."""
+    initial outputs, except for :data:`FIXED_START`), an invalid value, and the plain
+    component's initial outputs."""
 
     model: str
     before: dict
@@ -68,7 +75,12 @@ CASES = [
     Case("HvReference", {"time_shift": 0.5}, {"time_shift": -2.0}, {"time_shift": math.nan},
          _reference),
     Case("HvController", {"k3": 2.5}, {"law": 1}, {"law": 7}, _controller),
+    Case("HvGuidance", {"final_speed": 2400.0}, {"shaping_frequency": 1.5},
+         {"final_speed": -1.0}, _guidance),
 ]
+FIXED_START = {"HvController", "HvGuidance"}
+"""Models whose initial outputs no parameter changes: the controller's are 0 before its first
+sample, the guidance's the commands of the reference's start."""
 
 
 class LowLevel:
@@ -159,7 +171,7 @@ def test_every_output_is_valid_in_initialization_mode_and_follows_its_parameters
     fmu.set(case.during)
     changed = fmu.read_outputs()
     assert changed == case.expected({**case.before, **case.during}, database)
-    if case.model != "HvController":
+    if case.model not in FIXED_START:
         assert changed != entered
     fmu.fmu.exitInitializationMode()
     assert fmu.read_outputs() == changed

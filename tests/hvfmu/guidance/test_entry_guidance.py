@@ -157,15 +157,20 @@ def test_completion_holds_the_commands(schedule):
     assert not guidance.complete
     guidance.step(0.005, [60e3, 3989.0, 0.0, 0.0, 0.1])
     assert guidance.complete
-    before = guidance.commands()
+    seen = [guidance.commands()]
     for _ in range(4000):  # 20 s: the critically damped filter at 1 rad/s settles to 1e-6 of a jump
-        guidance.step(0.005, [59e3, 3900.0, -0.1, 0.3, 0.1])
-    after = guidance.commands()
+        seen.append(guidance.step(0.005, [59e3, 3900.0, -0.1, 0.3, 0.1]))
+    after = seen[-1]
     held = guidance.schedule.at(guidance.progress)[1][:, 0]  # the reference where it ended
     assert after[0] == pytest.approx(held[0], abs=1e-5)
     assert after[2] == pytest.approx(held[1], abs=1e-5)
     assert abs(after[3]) < 1e-5 and abs(after[5]) < 1e-5
-    assert abs(after[0] - before[0]) < D(1) and abs(after[2] - before[2]) < D(10)
+    # the way there (the speed index maps V = 3989 m/s to the end of the first alpha ramp, so
+    # the held target is up to 10 deg from the command at completion) keeps the rate limits
+    p = ReentryProblem()
+    steps = np.diff(np.array(seen)[:, [0, 2]], axis=0)
+    assert np.max(np.abs(steps[:, 0])) <= p.alpha_rate_max * 0.005 * (1 + 1e-9)
+    assert np.max(np.abs(steps[:, 1])) <= p.sigma_rate_max * 0.005 * (1 + 1e-9)
 
 
 @pytest.mark.parametrize(("name", "value"), [("altitude_scale", 0.0), ("final_speed", -1.0),
