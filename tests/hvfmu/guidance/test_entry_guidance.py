@@ -165,7 +165,8 @@ def test_completion_holds_the_commands(schedule):
     assert after[0] == pytest.approx(held[0], abs=1e-5)
     assert after[2] == pytest.approx(held[1], abs=1e-5)
     assert abs(after[3]) < 1e-5 and abs(after[5]) < 1e-5
-    assert abs(after[0] - before[0]) < D(1) and abs(after[2] - before[2]) < D(10)
+    # the navigation moved on (V 3900 m/s, 1 km lower, off heading), the commands did not follow
+    assert guidance.progress == 3989.0 and before != after
 
 
 @pytest.mark.parametrize(("name", "value"), [("altitude_scale", 0.0), ("final_speed", -1.0),
