@@ -171,6 +171,8 @@ def test_completion_holds_the_commands(schedule):
     steps = np.diff(np.array(seen)[:, [0, 2]], axis=0)
     assert np.max(np.abs(steps[:, 0])) <= p.alpha_rate_max * 0.005 * (1 + 1e-9)
     assert np.max(np.abs(steps[:, 1])) <= p.sigma_rate_max * 0.005 * (1 + 1e-9)
+    # the navigation moved on (V 3900 m/s, 1 km lower, off heading), the commands did not follow
+    assert guidance.progress == 3989.0 and seen[0] != after
 
 
 @pytest.mark.parametrize(("name", "value"), [("altitude_scale", 0.0), ("final_speed", -1.0),
