@@ -6,6 +6,7 @@ from __future__ import annotations
 import zipfile
 
 from reentry.assembly import ensure_built
+from tests.tolerances import assert_same_bytes
 
 SSD = """<?xml version="1.0" encoding="UTF-8"?>
 <ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
@@ -29,7 +30,10 @@ def test_ensure_built_packs_a_scenario_from_its_folder_once(tmp_path, fmu_path, 
     assert archive == tmp_path / "ssp" / "demo.ssp"
     with zipfile.ZipFile(archive) as packed:
         assert sorted(packed.namelist()) == ["SystemStructure.ssd", "resources/HvActuator.fmu"]
-        assert packed.read("resources/HvActuator.fmu") == (fmu_dist / "HvActuator.fmu").read_bytes()
+        # the packed member is the very file copied, on this machine in this run: bit-identity,
+        # reported by hash and offset (not pytest's diff of two megabyte blobs)
+        assert_same_bytes(packed.read("resources/HvActuator.fmu"),
+                          (fmu_dist / "HvActuator.fmu").read_bytes(), "packed HvActuator.fmu")
     packed_messages = [m for m in messages if "packed" in m]
     assert len(packed_messages) == 1
     ensure_built(archive, fmu_dist, log=messages.append)
