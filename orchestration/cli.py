@@ -23,15 +23,21 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from orchestration.errors import ScenarioError
-from orchestration.hooks import PrepareFailure, post_process, prepare
+from orchestration.errors import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    SETUP_ERRORS,
+    report_setup_error,
+)
+from orchestration.hooks import post_process, prepare
 from orchestration.master import CLOCKS, Master, RunOutcome
 from orchestration.progress import ProgressBar
 from orchestration.results import write_csv, write_mat, write_summary
 from orchestration.ssp import load_scenario
 from orchestration.system import CoupledSystem, RunOverrides, bind_system
 
-EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 _EXIT_FOR_STATUS = {"completed": EXIT_OK, "failed": EXIT_FAILED,
                     "interrupted": EXIT_INTERRUPTED}
 
@@ -209,12 +215,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             overrides = RunOverrides(args.stop_time, args.step_size, args.jacobi,
                                      args.decimation, tuple(args.set))
             system = bind_system(scenario, work_dir, overrides)
-        except ScenarioError as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return EXIT_BAD_INPUT
-        except PrepareFailure as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return EXIT_FAILED
+        except SETUP_ERRORS as exc:
+            return report_setup_error(exc)
         if stop.is_set():
             print("interrupted before the run started", file=sys.stderr)
             return EXIT_INTERRUPTED

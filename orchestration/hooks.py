@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from importlib.metadata import entry_points
 from pathlib import Path
 
-from orchestration.errors import ScenarioError
+from orchestration.errors import PrepareFailure, ScenarioError
 from orchestration.results import Results
 
 PREPARE = "orchestration.prepare"
@@ -32,10 +32,6 @@ PREPARE = "orchestration.prepare"
 
 POSTPROCESS = "orchestration.postprocess"
 """Entry-point group of the post-processing hooks."""
-
-
-class PrepareFailure(Exception):
-    """A prepare hook failed for a reason other than bad input (exit 1)."""
 
 
 @dataclass(frozen=True)

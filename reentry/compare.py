@@ -18,14 +18,21 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from hvfmu.control.laws import law_named, law_names
-from orchestration.errors import ScenarioError
-from orchestration.hooks import PrepareFailure, prepare
+from orchestration.errors import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    SETUP_ERRORS,
+    ScenarioError,
+    report_setup_error,
+)
+from orchestration.hooks import prepare
 from orchestration.results import read_csv
 from reentry.flight_plots import ReferenceTable, write_plots
 from reentry.flight_results import FlightRecord, fault_onset
 from reentry.flights import Flight, fly, law_overrides, report_outcomes
 
-EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 def _paper_gains() -> str:
     """The registered laws' paper gains, one line each, for the help text."""
@@ -190,12 +197,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         run_specs(args.scenario, args.laws, args.gain_scales)  # bad input before any build
         scenario = args.scenario if args.no_build else prepare(args.scenario)
         specs = run_specs(scenario, args.laws, args.gain_scales)
-    except (ValueError, ScenarioError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except PrepareFailure as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_FAILED
+    except ValueError as exc:
+        return report_setup_error(ScenarioError(str(exc)))
+    except SETUP_ERRORS as exc:
+        return report_setup_error(exc)
     name = scenario_name(scenario)
     out_dir = args.out or Path("results") / f"{name}-compare"
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -44,12 +44,18 @@ from orchestration.campaigns.results import (
 )
 from orchestration.campaigns.runner import FlightSettings, fly_all
 from orchestration.campaigns.worker import Scenario, digest_of
-from orchestration.errors import ScenarioError
-from orchestration.hooks import PrepareFailure, prepare
+from orchestration.errors import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    SETUP_ERRORS,
+    ScenarioError,
+    report_setup_error,
+)
+from orchestration.hooks import prepare
 from orchestration.ssp import load_scenario
 from orchestration.system import RunOverrides, bind_system, with_sets
-
-EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 _DESCRIPTION = """\
 Fly a Monte Carlo campaign of an SSP scenario on Dask: N runs whose values are drawn from a
@@ -260,12 +266,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         try:
             prepared = _Prepared(args, argv, application, work)
-        except ScenarioError as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return EXIT_BAD_INPUT
-        except PrepareFailure as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return EXIT_FAILED
+        except SETUP_ERRORS as exc:
+            return report_setup_error(exc)
         try:
             return _campaign(args, prepared, application, log)
         except ScenarioError as exc:  # an unreachable scheduler: nothing was flown

@@ -23,7 +23,6 @@ import shutil
 import sys
 import tempfile
 import time
-import traceback
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,16 +30,21 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
-from orchestration.errors import ScenarioError
+from orchestration.errors import (
+    EXIT_FAILED,
+    EXIT_OK,
+    SETUP_ERRORS,
+    ScenarioError,
+    exit_with,
+    report_setup_error,
+)
 from orchestration.exchange import OutputSlot, ValueStores
-from orchestration.hooks import PrepareFailure, prepare
+from orchestration.hooks import prepare
 from orchestration.master import step_count
 from orchestration.results import Results, write_csv, write_summary
 from orchestration.ssp import load_scenario
 from orchestration.system import RunOverrides, StartValue, bind_system
 from orchestration.xmlsafe import SSD_NS, SSV_NS, parse_xml
-
-EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 
 class EngineError(Exception):
@@ -161,12 +165,8 @@ def main(engine: str, run: EngineFunction, argv: Sequence[str] | None = None) ->
         try:
             path = args.scenario if args.no_build else prepare(args.scenario)
             plan = plan_run(path, args.stop_time, work_dir)
-        except ScenarioError as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return EXIT_BAD_INPUT
-        except PrepareFailure as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return EXIT_FAILED
+        except SETUP_ERRORS as exc:
+            return report_setup_error(exc)
         try:
             outcome = run(plan)
         except EngineError as exc:
@@ -182,16 +182,7 @@ def main(engine: str, run: EngineFunction, argv: Sequence[str] | None = None) ->
 
 def entry(engine: str, run: EngineFunction) -> None:
     """Run :func:`main` and leave through ``os._exit`` with its status (1 on a crash)."""
-    status = EXIT_FAILED
-    try:
-        status = main(engine, run)
-    except BaseException:
-        traceback.print_exc()
-        status = EXIT_FAILED
-    finally:
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(status)
+    exit_with(lambda: main(engine, run))
 
 
 def pin_to_one_core() -> int:

@@ -12,8 +12,16 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from orchestration.errors import ScenarioError
-from orchestration.hooks import PrepareFailure, prepare
+from orchestration.errors import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    SETUP_ERRORS,
+    ScenarioError,
+    report_setup_error,
+)
+from orchestration.hooks import prepare
 from reentry.flights import fly, report_outcomes
 from reentry.paper.cases import CASES, SCENARIOS, read_flights
 from reentry.paper.claims import judge_all
@@ -25,7 +33,6 @@ from reentry.paper.report import (
 )
 
 SSP_DIR = Path(__file__).resolve().parents[2] / "ssp"
-EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 _EPILOG = """\
 outputs (in --out DIR, default results/paper):
@@ -107,12 +114,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         for folder in args.campaign:
             finished_campaign(folder)
         archives = {name: _archive(args, name) for name in SCENARIOS}
-    except ScenarioError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except PrepareFailure as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_FAILED
+    except SETUP_ERRORS as exc:
+        return report_setup_error(exc)
     args.out.mkdir(parents=True, exist_ok=True)
     done = read_flights(args.out) if args.reuse else {}
     todo = [case.flight(archives[case.scenario]) for case in CASES
