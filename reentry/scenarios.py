@@ -69,6 +69,12 @@ STOP_WHEN = f"{GUIDED[1]}.{COMPLETE}"
 """A guided scenario's stop condition (the master's ``stopWhen`` annotation): the mission ends
 when the guidance says so (V = V_f)."""
 
+GUIDED_VALUES = {"controller.nullspace_washout": 1.0}
+"""What a guided scenario sets besides the swap (a scenario's own values override it): the
+incremental laws bleed the fins' moment-free component with a 1 s time constant
+(:mod:`hvfmu.control.laws`), whose drag would otherwise decide the terminal altitude
+(``docs/guidance.md``); the open-loop scenarios fly the paper's law unchanged."""
+
 GUIDED_STOP_MARGIN = 1.2
 """A guided scenario's stop time: the reference's duration times this; the stop condition ends
 the flight before (a flight that has not reached V_f by then ends there)."""
@@ -186,6 +192,9 @@ def _resolve(name: str, entries: Mapping[str, Mapping], seen: tuple[str, ...] = 
     guided = entry.get("guided", base.guided if base else False)
     if type(guided) is not bool:
         raise ScenarioDefinitionError(f"scenario {name}: guided = {guided!r} is not a Boolean")
+    if guided:
+        for key, value in GUIDED_VALUES.items():
+            values.setdefault(key, value)
     if "law" in entry:
         law = law_named(entry["law"])
         scale = float(entry.get("gain_scale", 1.0))

@@ -48,6 +48,8 @@ _PARAMETERS = (
     field_parameter(_D, "dt", "Controller sample time: the master's communication step", "s"),
     field_parameter(_D, "lpf_cutoff", "Cutoff of the second-order Butterworth filter on p, "
                     "q, r, p_dot, q_dot, r_dot and the measured fins; 0 = no filter", "Hz"),
+    field_parameter(_D, "nullspace_washout", "Rate at which INDI-TW and INDI bleed the measured "
+                    "fins' moment-free (null-space) component; not in the paper, 0 = off", "1/s"),
     field_parameter(_N, "Ixx", "Nominal roll moment of inertia", "kg.m2", prefix="nominal_"),
     field_parameter(_N, "Iyy", "Nominal pitch moment of inertia", "kg.m2", prefix="nominal_"),
     field_parameter(_N, "Izz", "Nominal yaw moment of inertia", "kg.m2", prefix="nominal_"),

@@ -99,8 +99,10 @@ class ControllerParams:
     law: a registered law (:func:`hvfmu.control.laws.law_names`: NDI-TW, INDI-TW, INDI, whose
     gain rules apply: INDI requires k1 = k2 = 0, Remark 5); k1, k2 [rad/s^2], k3
     [1/s^2], k4 [1/s]; varpi: Remark 6's smoothing [rad, rad/s]; dt: sample time [s]; lpf_cutoff:
-    filter cutoff [Hz], 0 = off; nominal: the controller's nominal vehicle. Defaults: the paper's
-    INDI-TW.
+    filter cutoff [Hz], 0 = off; nullspace_washout: the rate lambda [1/s] at which INDI-TW and
+    INDI bleed the measured fins' moment-free component (:mod:`hvfmu.control.laws`; not in the
+    paper, 0 = off, below 1 / dt; NDI-TW's command has none); nominal: the controller's nominal
+    vehicle. Defaults: the paper's INDI-TW.
     """
 
     law: str = "INDI-TW"
@@ -111,6 +113,7 @@ class ControllerParams:
     varpi: float = ranged(0.1, NON_NEGATIVE)
     dt: float = ranged(0.005, POSITIVE)
     lpf_cutoff: float = ranged(0.0, NON_NEGATIVE)
+    nullspace_washout: float = ranged(0.0, NON_NEGATIVE)
     nominal: NominalModel = field(default_factory=NominalModel)
 
     def __post_init__(self) -> None:
@@ -121,6 +124,8 @@ class ControllerParams:
         nyquist = 0.5 / self.dt
         require(self.lpf_cutoff < nyquist, self, "lpf_cutoff",
                 f"must lie below the Nyquist frequency 1 / (2 dt) = {nyquist:g} Hz (0 = no filter)")
+        require(self.nullspace_washout * self.dt < 1, self, "nullspace_washout",
+                f"must lie below 1 / dt = {1 / self.dt:g} 1/s (a decay per sample below 1)")
 
     @classmethod
     def paper(cls, law: str, **overrides: object) -> ControllerParams:
@@ -136,12 +141,13 @@ class ControllerParams:
 
 
 _INERTIA = tuple(f"I{row}{col}" for row in "xyz" for col in "xyz")
-SETTINGS = ("k1", "k2", "k3", "k4", "varpi", "filter_on", "b0", "b1", "b2", "a1", "a2",
-            "S_ref", "L_ref", "cg_offset", *_INERTIA, *(f"{name}_inv" for name in _INERTIA))
+SETTINGS = ("k1", "k2", "k3", "k4", "varpi", "nullspace_decay", "filter_on", "b0", "b1", "b2",
+            "a1", "a2", "S_ref", "L_ref", "cg_offset", *_INERTIA,
+            *(f"{name}_inv" for name in _INERTIA))
 """The numeric settings a law's function takes (:func:`settings_vector`): gains k1..k4, varpi,
-the filter switch (1 on, 0 off) and its coefficients (:mod:`hvfmu.control.filters`), the
-nominal S_ref [m^2], L_ref [m], cg_offset [m], inertia tensor [kg m^2] and its inverse, both
-row by row."""
+the null-space washout per sample (nullspace_washout dt [1]), the filter switch (1 on, 0 off)
+and its coefficients (:mod:`hvfmu.control.filters`), the nominal S_ref [m^2], L_ref [m],
+cg_offset [m], inertia tensor [kg m^2] and its inverse, both row by row."""
 
 
 def settings_vector(params: ControllerParams) -> np.ndarray:
@@ -152,7 +158,8 @@ def settings_vector(params: ControllerParams) -> np.ndarray:
                     else (0.0,) * 5)  # fmt: skip
     nominal = params.nominal.terms()
     return np.concatenate([
-        [*params.gains, params.varpi, float(filtered), *coefficients,
+        [*params.gains, params.varpi, params.nullspace_washout * params.dt, float(filtered),
+         *coefficients,
          nominal.S_ref, nominal.L_ref, nominal.cg_offset],
         np.array(nominal.inertia).ravel(), np.array(nominal.inertia_inv).ravel()])
 
@@ -163,7 +170,7 @@ def function_name(law: str) -> str:
 
 
 def law_function(database: AeroDatabase, law: str) -> ca.Function:
-    """``(measurements [17], reference [9], memory [27], settings [32]) -> (outputs [8],
+    """``(measurements [17], reference [9], memory [27], settings [33]) -> (outputs [8],
     memory_next [27])`` of a registered law, with its numbers as inputs (:data:`SETTINGS`).
 
     outputs: fin commands delta_cmd_1..4 [rad], e_alpha, e_beta, e_sigma [rad], residual_norm
@@ -203,7 +210,8 @@ def law_function(database: AeroDatabase, law: str) -> ca.Function:
 
     nominal = NominalTerms(matrix(_INERTIA), matrix([f"{name}_inv" for name in _INERTIA]),
                            value["S_ref"], value["L_ref"], value["cg_offset"])
-    signals = LawSignals(database, nominal, condition, body_rate, body_accel, fins, accel_c, u_tw)
+    signals = LawSignals(database, nominal, condition, body_rate, body_accel, fins, accel_c, u_tw,
+                         value["nullspace_decay"])
     command, model = law_named(law).command(signals)
 
     e_omega_dot = measured_error_acceleration(

@@ -17,6 +17,13 @@ one new class (``docs/control.md``, "How to add a law").
   Y_ddot_c0``, so the command needs only ``-e_omega_dot0 + dY_ddot_c = Y_ddot_c - T omega_dot0``;
   then ``e_omega_dot = u_tw + eps_indi-tw`` (47).
 - INDI: INDI-TW with k1 = k2 = 0 in u_tw.
+- Null-space washout (not in the paper; off by default): four fins make three moments, so the
+  incremental laws' ``u0`` carries a component in the null space of B0 (``N = I - B0^+ B0``,
+  the direction ``[1, -1, -1, 1]`` of the vehicle's fins) that makes no moment but drag; (46)
+  adds ``B0^+ (...)``, which has none, so whatever the initial transient's saturation or a fault
+  leaves there stays for the whole flight. With ``nullspace_decay = lambda dt`` the laws
+  command ``u0 - lambda dt N u0 + B0^+ (...)``: the same nominal moment (``B0 N = 0``) and a
+  null-space component that decays by ``1 - lambda dt`` per sample (time constant 1 / lambda).
 
 ``B^+ = B^T (B B^T)^-1`` (3 x 4 -> 4 x 3, ``B B^+ = I3``). Units: A, Y_ddot_c, u_tw [rad/s^2],
 u [rad].
@@ -56,10 +63,15 @@ def incremental_twisting_command(
     body_accel0: Expression,
     attitude_accel_c: Expression,
     u_tw: Expression,
+    nullspace_decay: Expression = 0.0,
 ) -> Expression:
     """INDI-TW (and INDI) fin command ``u0 + du`` [rad] of (46): B0, measured fins u0 [rad], T,
-    measured body angular acceleration omega_dot0 [rad/s^2], Y_ddot_c and u_tw."""
-    return fins0 + right_pseudo_inverse(control0) @ (
+    measured body angular acceleration omega_dot0 [rad/s^2], Y_ddot_c and u_tw; with
+    ``nullspace_decay`` = lambda dt [1] the null-space washout (module docstring) removes that
+    fraction of u0's component in the null space of B0 (0: the paper's (46))."""
+    inverse = right_pseudo_inverse(control0)
+    nullspace_part = fins0 - inverse @ (control0 @ fins0)
+    return fins0 - nullspace_decay * nullspace_part + inverse @ (
         attitude_accel_c - kinematics @ body_accel0 + u_tw
     )
 
@@ -84,7 +96,8 @@ class LawSignals:
     """What a law sees in one sample (CasADi expressions): the nominal model and its database,
     the flight condition [mach, alpha, beta, qbar, V], the (filtered) body rate omega [rad/s],
     body angular acceleration omega_dot [rad/s^2] and measured fins u0 [rad], the commanded
-    attitude acceleration Y_ddot_c [rad/s^2] and the twisting term u_tw [rad/s^2]."""
+    attitude acceleration Y_ddot_c [rad/s^2], the twisting term u_tw [rad/s^2] and the
+    null-space washout's fraction per sample lambda dt [1] (the incremental laws')."""
 
     database: AeroDatabase
     nominal: NominalModel | NominalTerms
@@ -94,6 +107,7 @@ class LawSignals:
     fins: Expression
     attitude_accel_c: Expression
     u_tw: Expression
+    nullspace_decay: Expression = 0.0
 
     def model(self, linearisation_fins: Expression) -> AttitudeModel:
         """The nominal model's T, A, B at the sample, B's fin Jacobian at ``linearisation_fins``."""
@@ -198,7 +212,7 @@ class IncrementalTwisting(ControlLaw):
         model = signals.model(signals.fins)
         return incremental_twisting_command(
             model.control, signals.fins, model.kinematics, signals.body_accel,
-            signals.attitude_accel_c, signals.u_tw), model
+            signals.attitude_accel_c, signals.u_tw, signals.nullspace_decay), model
 
 
 @register_law

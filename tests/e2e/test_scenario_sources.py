@@ -171,7 +171,8 @@ CASES = {
     "fault-noise": _case(d_bar=0.1, fault=True, noise=True),
     "fault-fmi3": _case(d_bar=0.1, fault=True),
 }
-CASES.update({name: CASES[name.removesuffix("-guided")] for name in GUIDED})
+CASES.update({name: {**CASES[name.removesuffix("-guided")], "controller.nullspace_washout": 1.0}
+              for name in GUIDED})  # guided: the fins' null space bled with a 1 s time constant
 
 
 def _resolved(archive: Path, tmp_path: Path) -> dict[str, object]:
@@ -189,6 +190,9 @@ def test_scenario_sets_the_papers_case(name, archives, tmp_path):
     values = _resolved(archives[name], tmp_path)
     for key, expected in CASES[name].items():
         assert values[key] == expected, key
+    if name not in GUIDED:  # the paper's law: the FMU's default, no washout
+        assert "controller.nullspace_washout" not in values
+        assert ControllerParams().nullspace_washout == 0.0
     for key, expected in PAPER_NOISE.items():
         assert values[key] == expected, key
     filtered = values["controller.lpf_cutoff"] > 0

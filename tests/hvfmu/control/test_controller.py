@@ -100,6 +100,29 @@ def test_incremental_command_leaves_only_the_fins_nonlinearity_about_u0(database
     assert np.linalg.norm(u - u0) > 0
 
 
+@pytest.mark.parametrize("law", ["INDI-TW", "INDI"])
+def test_nullspace_washout_bleeds_the_moment_free_fins_and_changes_no_nominal_moment(
+    database, vehicle, law
+):
+    # with lambda: the command's component along the null vector n of B0 = T J(u0) is
+    # (1 - lambda dt) that of u0 (the paper's law keeps it whole), B0 (u - u_paper) = 0
+    washout = 2.0
+    params = ControllerParams.paper(law, nullspace_washout=washout)
+    u0 = np.array([D(-3), D(1), D(-4), D(0.5)]) + D(3) * np.array([1, -1, -1, 1]) / 2
+    null = np.linalg.svd(KINEMATICS @ np.array(vehicle.jacobian(u0)))[2][-1]
+    plain = AttitudeController(ControllerParams.paper(law), database).step(
+        vehicle.measurements(u0), REFERENCE)
+    washed = AttitudeController(params, database).step(vehicle.measurements(u0), REFERENCE)
+    # the nominal model's B0 is the vehicle's (same database and parameters) to its own
+    # roundoff; 1e-12 rad of a 0.1 rad deflection is a thousand times the pseudo-inverse's
+    assert null @ plain == pytest.approx(null @ u0, abs=1e-12)
+    assert null @ washed == pytest.approx((1 - washout * params.dt) * (null @ u0), abs=1e-12)
+    np.testing.assert_allclose(KINEMATICS @ np.array(vehicle.jacobian(u0)) @ (washed - plain),
+                               0.0, atol=1e-12)
+    assert np.linalg.norm(washed - plain) == pytest.approx(washout * params.dt * abs(null @ u0),
+                                                           rel=1e-9)
+
+
 def test_residual_norm_is_the_measured_error_acceleration_minus_the_previous_twisting_term(
     database, vehicle
 ):
@@ -173,6 +196,7 @@ def test_paper_settings_per_law():
         ({"k3": -1.0}, "must not be negative"),
         ({"dt": 0.0}, "must be positive"),
         ({"lpf_cutoff": 150.0}, "Nyquist"),
+        ({"nullspace_washout": 200.0}, "nullspace_washout = 200.0: must lie below 1 / dt = 200"),
         ({"varpi": math.nan}, "finite"),
     ],
 )

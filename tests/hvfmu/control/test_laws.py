@@ -124,3 +124,23 @@ def test_incremental_command_reaches_the_demanded_acceleration_in_one_step_on_a_
         incremental_twisting_command(ca.DM(b), ca.DM(u0), ca.DM(t), ca.DM(omega_dot0), demand, u_tw)
     ).ravel()
     np.testing.assert_allclose(t @ (a_true + CONTROL @ u), demand + u_tw, atol=1e-13)
+
+
+def test_nullspace_washout_keeps_the_moment_and_decays_the_moment_free_part_per_sample():
+    # B N = 0 and n^T B^+ = 0 for the null vector n of B: the washout changes no moment, and the
+    # command's null-space component is exactly (1 - lambda dt) times u0's, whatever (46) adds
+    null = np.linalg.svd(CONTROL)[2][-1]  # unit vector with CONTROL @ null = 0
+    t = np.eye(3)
+    u0 = np.array([0.02, -0.01, 0.03, 0.015]) + 0.04 * null
+    omega_dot0, demand, u_tw = np.array([0.3, -0.1, 0.2]), np.array([0.1, 0.2, -0.3]), np.zeros(3)
+    decay = 0.01
+
+    def command(fraction: float) -> np.ndarray:
+        return np.array(incremental_twisting_command(
+            ca.DM(CONTROL), ca.DM(u0), ca.DM(t), ca.DM(omega_dot0), demand, u_tw, fraction)).ravel()
+
+    plain, washed = command(0.0), command(decay)
+    # roundoff of a 3x4 pseudo-inverse applied to O(0.1) values: well below 1e-15 rad/s^2
+    np.testing.assert_allclose(CONTROL @ washed, CONTROL @ plain, atol=1e-15)
+    assert null @ plain == pytest.approx(null @ u0, abs=1e-16)
+    assert null @ washed == pytest.approx((1 - decay) * (null @ u0), abs=1e-16)
