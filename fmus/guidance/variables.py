@@ -34,6 +34,9 @@ _PARAMETERS = (
     field_parameter(_D, "shaping_frequency", "Natural frequency of the command shaping filter",
                     "rad/s"),
     field_parameter(_D, "load_factor_max", "Load relief: the load-factor limit", "1"),
+    field_parameter(_D, "load_margin", "Load relief: the fraction of the limit kept free for "
+                    "the inner loop's alpha excursions (the relief targets (1 - margin) times "
+                    "the limit)", "1"),
     field_parameter(_D, "load_lead", "Load relief: how far ahead the load factor is predicted",
                     "s"),
 )

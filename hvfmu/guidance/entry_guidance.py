@@ -11,9 +11,10 @@ and heading *as functions of speed* and ends where the mission ends, at V = V_f:
    (:mod:`hvfmu.guidance.tracking_gains`, designed at :meth:`EntryGuidance.create`);
 3. the target ``u* = u_ref - K (z - z_ref)`` (heading error wrapped to +-pi), clamped to
    alpha in [alpha_min, alpha_max], sigma in [-sigma_max, sigma_max]; load relief: alpha* at
-   most ``alpha_c + (n_max / n_pred - 1) / s_n`` with the load factor predicted ``load_lead``
-   seconds ahead from the sensed one and its rate (low-passed, 0.5 s), and ``s_n = dn/dalpha / n`` the model's
-   relative sensitivity along the reference;
+   most ``alpha_c + ((1 - m) n_max / n_pred - 1) / s_n`` with the load factor predicted
+   ``load_lead`` seconds ahead from the sensed one and its rate (low-passed, 0.5 s),
+   ``s_n = dn/dalpha / n`` the model's relative sensitivity along the reference and m the
+   margin ``load_margin`` for what the inner loop adds (its alpha excursions about alpha_c);
 4. command shaping (:mod:`hvfmu.guidance.command_shaping`) with the reference's rates and
    accelerations as feed-forward and the rate and acceleration limits the reference was solved
    with: the commands are C1 with consistent derivatives, and equal the reference's when the
@@ -41,7 +42,15 @@ from hvfmu.guidance.linearization import load_sensitivities, speed_indexed_dynam
 from hvfmu.guidance.problem import ReentryProblem
 from hvfmu.guidance.reference import DEFAULT_TABLE, read_table
 from hvfmu.guidance.tracking_gains import TrackingWeights, design_gains
-from hvfmu.parameters import NON_NEGATIVE, POSITIVE, ParameterError, check_fields, ranged, require
+from hvfmu.parameters import (
+    NON_NEGATIVE,
+    POSITIVE,
+    ParameterError,
+    Range,
+    check_fields,
+    ranged,
+    require,
+)
 
 INPUT_NAMES = ("h", "V", "gamma", "psi", "load_factor")
 """The guidance's inputs, vehicle outputs: altitude [m], speed [m/s], flight-path angle and
@@ -66,7 +75,12 @@ class GuidanceParams:
     frequency [rad/s] and damping [1] of the command filter. Limits: the reference problem's
     (alpha in [5, 15] deg, |sigma| <= 60 deg, rates 5 and 10 deg/s, accelerations 2 and
     5 deg/s^2). ``final_speed``: V_f [m/s], where the mission ends. Load relief: the limit
-    ``load_factor_max`` [g0] and the prediction horizon ``load_lead`` [s].
+    ``load_factor_max`` [g0], the prediction horizon ``load_lead`` [s] and the margin
+    ``load_margin`` [1], the fraction of the limit kept free for the inner loop's alpha
+    excursions about the command: the widest scatter of the paper's laws, INDI under sensor
+    noise, 0.34 deg (standard deviation of alpha - alpha_c over 120-200 s), times ``s_n`` at
+    the load peak (13 % per degree) makes 4.4 % of the load factor: one standard deviation,
+    rounded to 4 % (docs/guidance.md).
     """
 
     altitude_scale: float = ranged(1000.0, POSITIVE)
@@ -80,6 +94,7 @@ class GuidanceParams:
     final_speed: float = ranged(_PROBLEM.Vf, POSITIVE)
     load_factor_max: float = ranged(_PROBLEM.load_factor_max, POSITIVE)
     load_lead: float = ranged(1.0, NON_NEGATIVE)
+    load_margin: float = ranged(0.04, Range(0.0, 1.0, high_open=True))
     alpha_min: float = _PROBLEM.alpha_min
     alpha_max: float = _PROBLEM.alpha_max
     sigma_max: float = ranged(_PROBLEM.sigma_max, POSITIVE)
@@ -201,7 +216,8 @@ class EntryGuidance:
         self.load_factor = load_factor
         predicted = load_factor + p.load_lead * self.load_rate
         if predicted > 0.0 and sensitivity > 0.0:
-            relief = self.channels[0].value + (p.load_factor_max / predicted - 1.0) / sensitivity
+            allowed = (1.0 - p.load_margin) * p.load_factor_max
+            relief = self.channels[0].value + (allowed / predicted - 1.0) / sensitivity
             if relief < target[0][0]:
                 target[0] = (relief, 0.0, 0.0)
         return target

@@ -1,6 +1,6 @@
 """Guided flights through run.py: the master's stop condition ends them where the guidance says
-the mission ends, and the summary reports the terminal errors there; (slow) a full guided fault
-flight meets the issue's goals."""
+the mission ends, and the summary reports the terminal errors there; (slow) the full guided
+nominal and fault flights meet the issue's goals."""
 
 from __future__ import annotations
 
@@ -32,12 +32,15 @@ def test_the_stop_condition_ends_the_flight_when_the_mission_is_complete(archive
 
 
 @pytest.mark.slow
-def test_a_full_guided_fault_flight_meets_the_goals(archives, tmp_path):
-    """fault-guided (d_bar = 0.1, the left elevon at 50 % from 10 s, INDI-TW) to V = V_f: the
-    path peaks within 3 % of their limits, the terminal errors within the issue's goals
-    (measured: dh +337 m, dgamma -0.11 deg, dpsi -0.03 deg; the open-loop fault flight misses
-    the heading by 5 deg), and the inner loop tracks as open loop (RMS 0.25 deg)."""
-    done = run_cli(RUN, archives["fault-guided"], "--no-build", "--quiet", "--out", tmp_path)
+@pytest.mark.parametrize("name", ["nominal-guided", "fault-guided"])
+def test_a_full_guided_flight_meets_the_goals(name, archives, tmp_path):
+    """INDI-TW to V = V_f, nominal and fault (d_bar = 0.1, the left elevon at 50 % from 10 s):
+    the path peaks within 3 % of their limits, the terminal errors within the issue's goals
+    (measured: nominal dh +256 m, dgamma -0.01 deg, dpsi -0.09 deg; fault +145 m, -0.05, -0.02;
+    open loop they miss the heading by 5.0 and 3.4 deg), and the inner loop tracks as open
+    loop (RMS 0.19-0.29 deg). The nominal flight met its altitude only once the fins' null space
+    was bled (+1270 m without: docs/guidance.md)."""
+    done = run_cli(RUN, archives[name], "--no-build", "--quiet", "--out", tmp_path)
     assert done.returncode == 0, done.stderr
     flight = summary_of(tmp_path)["flight"]
     assert all(fraction <= 1.03 for fraction in flight["peak_fraction_of_limit"].values())

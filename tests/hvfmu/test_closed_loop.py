@@ -9,7 +9,7 @@ from hvfmu.actuators import ActuatorBank, ActuatorParams, FaultType
 from hvfmu.aero.database import AeroDatabase
 from hvfmu.closed_loop import FlightResult, fly
 from hvfmu.control.controller import MEASUREMENT_NAMES, AttitudeController, ControllerParams
-from hvfmu.dynamics.vehicle import Vehicle, VehicleParams
+from hvfmu.dynamics.vehicle import STATE_NAMES, Vehicle, VehicleParams
 from hvfmu.guidance.reference import ReferenceTrajectory
 
 D = math.radians
@@ -154,3 +154,29 @@ def test_noise_indi_tw_with_the_filter_still_tracks_and_moves_the_fins_far_less(
     assert filtered.completed, filtered.message
     assert filtered.chattering(10.0) < raw.chattering(10.0) / 10
     assert np.all(filtered.rms_errors(10.0) < D(1))
+
+
+def test_nullspace_washout_bleeds_the_fins_moment_free_part_and_leaves_tracking_alone(database):
+    """From the entry state on the packaged reference, INDI-TW's initial transient leaves about
+    9 deg along the fins' null direction, which (46) keeps (measured 8.9 deg at 2 and at 20 s)
+    and which only adds drag; lambda = 1/s bleeds it (measured 0.02 deg at 20 s) with the attitude
+    tracking unchanged (RMS within 1e-3 deg) and the vehicle slowed less."""
+    reference = ReferenceTrajectory.load()
+    null = np.array([1.0, -1.0, -1.0, 1.0]) / 2  # both elevons against both rudders
+
+    def flight(washout: float) -> FlightResult:
+        result = fly(Vehicle(VehicleParams(), database), ActuatorBank(ActuatorParams()),
+                     AttitudeController(ControllerParams.paper(
+                         "INDI-TW", nullspace_washout=washout), database),
+                     reference.evaluate, 20.0)
+        assert result.completed, result.message
+        return result
+
+    paper, washed = flight(0.0), flight(1.0)
+    at_2s = np.searchsorted(paper.time, 2.0)
+    kept, bled = paper.fin_positions @ null, washed.fin_positions @ null
+    assert abs(kept[at_2s]) > D(5) and abs(kept[-1]) > 0.9 * abs(kept[at_2s])  # (46) keeps it
+    assert abs(bled[-1]) < 0.01 * abs(kept[-1])  # 1 s time constant, 20 s: measured 0.0025
+    np.testing.assert_allclose(washed.rms_errors(), paper.rms_errors(), atol=D(1e-3))
+    speed = STATE_NAMES.index("V")
+    assert washed.state[-1, speed] > paper.state[-1, speed]  # less drag
