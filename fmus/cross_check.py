@@ -1,4 +1,4 @@
-"""``python -m fmus.cross_check [--out DIR]``: the FMI cross-check files of the four FMUs.
+"""``python -m fmus.cross_check [--out DIR]``: the FMI cross-check files of the five FMUs.
 
 Each model's cross-check files live in its own folder (``fmus/<model>/``, in the manner of the
 Modelica Reference-FMUs), following the FMI cross-check rules (modelica/fmi-cross-check,
@@ -45,6 +45,7 @@ from fmus.actuator.experiment import actuator
 from fmus.build import DIST, BuildError, build, project_version
 from fmus.controller.experiment import controller
 from fmus.cross_check_experiments import INPUT_DIGITS, STEP_SIZE, Experiment, record
+from fmus.guidance.experiment import guidance
 from fmus.models import SOURCES
 from fmus.reference.experiment import reference
 from fmus.staging import ROOT
@@ -70,6 +71,7 @@ RUNTIME_PACKAGES = {
     "HvActuator": ("numpy", "scipy"),
     "HvReference": ("numpy",),
     "HvController": ("numpy", "scipy", "casadi"),
+    "HvGuidance": ("numpy", "scipy", "casadi"),
 }
 """The third-party packages each FMU's Python code imports (pythonfmu itself is inside the FMU)."""
 
@@ -83,11 +85,12 @@ class CrossCheckError(Exception):
 
 
 def experiments(database: AeroDatabase | None = None) -> list[Experiment]:
-    """The four experiments, in fmus.build's order (HvVehicle, HvActuator, HvReference,
-    HvController); ``database``: the packaged aerodynamic database unless given."""
+    """The five experiments, in fmus.build's order (HvVehicle, HvActuator, HvReference,
+    HvController, HvGuidance); ``database``: the packaged aerodynamic database unless given."""
     database = database or AeroDatabase.load()
     recording = record(database)
-    return [vehicle(database, recording), actuator(), reference(), controller(database, recording)]
+    return [vehicle(database, recording), actuator(), reference(), controller(database, recording),
+            guidance(database, recording)]
 
 
 def home(model: str) -> Path:
@@ -240,7 +243,7 @@ def _descriptions() -> dict[str, str]:
 
 
 def write(root: Path = DEFAULT_ROOT, fmus: Mapping[str, Path] | None = None) -> list[Path]:
-    """Assemble a cross-check repository: the four folders under ``root``; ``fmus`` maps model
+    """Assemble a cross-check repository: the five folders under ``root``; ``fmus`` maps model
     identifiers to built FMUs to copy in (none copied when None). Returns the folders."""
     descriptions = _descriptions()
     return [write_model(model_folder(root, e.model), e, descriptions[e.model],

@@ -1,5 +1,5 @@
 """What the FMI cross-check experiments share: the experiment type, the grid, the input rounding,
-and the recorded closed-loop flight that drives HvVehicle and HvController.
+and the recorded closed-loop flight that drives HvVehicle, HvController and HvGuidance.
 
 Each model's own experiment is in its folder (``fmus/<model>/experiment.py``);
 :func:`fmus.cross_check.experiments` collects them.
@@ -27,11 +27,13 @@ The histories (SI units, radians), each in its model's ``experiment.py``:
 
 - HvActuator: fin commands exercising the exact linear update, the rate limit, the position stop
   and a smooth command. No fault: faults are parameters (see the README it writes).
-- HvVehicle and HvController: recorded from a plain-Python closed-loop flight from the start of
-  the reference trajectory (hvfmu.closed_loop, INDI-TW) with the left elevon at 50 %
+- HvVehicle, HvController and HvGuidance: recorded from a plain-Python closed-loop flight from
+  the start of the reference trajectory (hvfmu.closed_loop, INDI-TW) with the left elevon at 50 %
   effectiveness from ``FAULT_TIME``. The vehicle gets the effective fin deflections that drove
   the flight's vehicle; the controller the measurements at t_k and the reference at t_k+1 (what
-  the default Gauss-Seidel order hands it).
+  the default Gauss-Seidel order hands it); the guidance the vehicle's outputs at t_k (it comes
+  first in a guided scenario's order; the load factor is far below the load relief's, which the
+  window does not reach: see fmus/guidance/experiment.py).
 - HvReference: no inputs; a window of the reference trajectory around its bank reversal, which
   starts at a non-zero time.
 """
@@ -50,13 +52,14 @@ from hvfmu.aero.database import AeroDatabase
 from hvfmu.closed_loop import fly
 from hvfmu.control.controller import MEASUREMENT_NAMES, AttitudeController, ControllerParams
 from hvfmu.dynamics.vehicle import OUTPUT_NAMES, Vehicle, VehicleParams
+from hvfmu.guidance.entry_guidance import INPUT_NAMES as GUIDANCE_INPUTS
 from hvfmu.guidance.reference import ReferenceTrajectory
 
 STEP_SIZE = 0.005
 """Communication step of every experiment [s] (the FMUs' default experiment, 200 Hz)."""
 
 FLIGHT_STEPS = 600
-"""HvVehicle and HvController: 3 s of the recorded flight."""
+"""HvVehicle, HvController and HvGuidance: 3 s of the recorded flight."""
 
 FAULT_TIME = 1.0
 """Onset of the recorded flight's actuator fault (left elevon, 50 % effectiveness) [s]."""
@@ -65,8 +68,8 @@ INPUT_DIGITS = 8
 """Significant decimal digits of the inputs. The recorded inputs differ between CPUs by at most
 about 5e-15 relative (measured between an AVX-512 and an AVX2 machine); a value straddles a
 rounding boundary with a probability of at most that difference over the 8th digit's spacing
-(1e-8 to 1e-7 relative), 5e-7, so the 19 000 inputs of the three files are the same on another
-machine in at least 99 % of regenerations, and otherwise differ in a value by one unit of its
+(1e-8 to 1e-7 relative), 5e-7, so the 22 600 inputs of the four files are the same on another
+machine in at least 98.8 % of regenerations, and otherwise differ in a value by one unit of its
 8th digit."""
 
 Outputs = list[list[float]]
@@ -151,10 +154,12 @@ def drive(times: list[float], inputs: Inputs, names: tuple[str, ...], initial: l
 
 @dataclass(frozen=True)
 class Recording:
-    """Inputs of the vehicle and the controller, by name, at the communication points."""
+    """Inputs of the vehicle, the controller and the guidance, by name, at the communication
+    points (the guidance's: the vehicle's outputs at t_k, in its input order)."""
 
     vehicle: dict[str, list[float]]
     controller: dict[str, list[float]]
+    guidance: dict[str, list[float]]
 
 
 def record(database: AeroDatabase) -> Recording:
@@ -178,4 +183,6 @@ def record(database: AeroDatabase) -> Recording:
         controller[name] = rounded(column)
     for i, name in enumerate(output_names(REFERENCE_TABLE)):
         controller[name] = rounded(flight.reference[1:, i])
-    return Recording(vehicle, controller)
+    guidance = {name: rounded(flight.outputs[rows, OUTPUT_NAMES.index(name)])
+                for name in GUIDANCE_INPUTS}
+    return Recording(vehicle, controller, guidance)

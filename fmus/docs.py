@@ -52,9 +52,11 @@ FMI boundary (pythonfmu3's behaviour) is in docs/interop.md, "FMI 3.0 actuator".
 
 `HvGuidance` (docs/guidance.md) has HvReference's nine outputs, so it takes the reference's
 place in the guided scenarios; its inputs are the vehicle's outputs of the same names, and its
-output `mission_complete` is the guided scenarios' stop condition. It has no cross-check folder
-yet (its experiment would need a navigation input history); `tests/fmus/test_guidance_fmu.py`
-checks it through fmpy against the plain-Python law.
+output `mission_complete` is the guided scenarios' stop condition. Its cross-check folder
+(`fmus/guidance/`, docs/interop_import.md) replays the navigation of a recorded flight's first
+3 s (the LQR correction and the command shaping; not the load relief, not the mission's end);
+`tests/fmus/test_guidance_fmu.py` checks it through fmpy against the plain-Python law, the
+completion included.
 
 ## Building
 

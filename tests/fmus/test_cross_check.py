@@ -49,17 +49,25 @@ from tests.tolerances import (
 )
 
 RELATIVE_TOLERANCE = {"HvVehicle": 1e-12, "HvActuator": 1e-12, "HvReference": 1e-12,
-                      "HvController": 1e-10}
+                      "HvController": 1e-10, "HvGuidance": 1e-9}
 """Per model, of each output column's largest magnitude (at least 1). The committed outputs may
 come from another CPU, whose kernels round differently in the last bits; through 600 steps such
 differences reach about 5e-15 of the scale in the vehicle (measured between an AVX-512 and an
 AVX2 machine) and 3e-14 in the controller (whose incremental law divides by its fin-effectiveness
 matrix), as does the response to a perturbation of every input by 4 units of roundoff, which
-test (c) re-measures on every machine against a hundredth of the tolerance. A wrapping error (an
+test (c) re-measures on every machine against a hundredth of the tolerance. The guidance's
+response to that perturbation is 8e-13 (sigma_ddot_c; measured): at the flight's start the speed
+falls 1.25 m/s in 3 s while the reference's bank swings 28 deg, so the reference at the speed
+index moves 0.39 rad per m/s of it, a last-bit change of V (2e-12 m/s) moves the sigma target by
+7e-13 rad and the shaping's acceleration (1 rad/s natural frequency) by as much. Its gains,
+designed with numpy's linear algebra, move by 9e-15 of their size under a 4-unit perturbation of
+the design's Jacobians, the outputs by 1e-16: below the inputs' share. A wrapping error (an
 output one step late, two variables swapped, a wrong time) moves some column by at least 5e-10
 of its scale in the vehicle and the reference (their slowest-moving columns over one 5 ms step:
-the longitude of a northbound flight, a bank angle at rest) and 1e-4 in the controller, which
-(c) checks against a hundred times the tolerance."""
+the longitude of a northbound flight, a bank angle at rest), 1e-4 in the controller and 1e-5 in
+the guidance (alpha_dot_c), which (c) checks against a hundred times the tolerance. The
+guidance's tolerance thus lies in [8e-11, 1e-7]; 1e-9 keeps a factor of 12 above the one and
+100 below the other."""
 
 MARGIN = 100.0
 """Required distance, both ways, between the tolerance and what it separates (test (c))."""
@@ -67,8 +75,11 @@ MARGIN = 100.0
 PERTURBATION = 4.0 * UNIT_ROUNDOFF
 """Relative perturbation of every input value in test (c): a few last-bit differences."""
 
-CONSTANT_OUTPUTS = {"HvReference": {"beta_c", "beta_dot_c", "beta_ddot_c"}}
-"""Outputs the experiments leave constant: the zero sideslip commands of bank-to-turn."""
+CONSTANT_OUTPUTS = {"HvReference": {"beta_c", "beta_dot_c", "beta_ddot_c"},
+                    "HvGuidance": {"beta_c", "beta_dot_c", "beta_ddot_c", "mission_complete"}}
+"""Outputs the experiments leave constant: the zero sideslip commands of bank-to-turn, and the
+guidance's completion flag (0 until V_f = 2300 m/s, the reference's end at 236 s; the FMU's own
+test, tests/fmus/test_guidance_fmu.py, turns it with a higher final_speed)."""
 
 _C_FLOAT = re.compile(r"^-?(\d+\.\d*|\.\d+|\d+)([eE][-+]?\d+)?$")
 
