@@ -36,7 +36,7 @@ def test_the_stop_condition_ends_the_flight_when_the_mission_is_complete(archive
 def test_a_full_guided_flight_meets_the_goals(name, archives, tmp_path):
     """INDI-TW to V = V_f, nominal and fault (d_bar = 0.1, the left elevon at 50 % from 10 s):
     the path peaks within 3 % of their limits, the terminal errors within the issue's goals
-    (measured: nominal dh +256 m, dgamma -0.01 deg, dpsi -0.09 deg; fault +145 m, -0.05, -0.02;
+    (measured: nominal dh +291 m, dgamma +0.05 deg, dpsi -0.16 deg; fault +157 m, -0.04, -0.03;
     open loop they miss the heading by 5.0 and 3.4 deg), and the inner loop tracks as open
     loop (RMS 0.19-0.29 deg). The nominal flight met its altitude only once the fins' null space
     was bled (+1270 m without: docs/guidance.md)."""
