@@ -49,6 +49,22 @@ def test_commands_and_completion_match_the_plain_law(fmu_dir, database):
     assert complete[0] == 0.0 and complete[-1] == 1.0 and np.all(np.diff(complete) >= 0.0)
 
 
+def test_the_load_factor_input_reaches_the_load_relief(fmu_dir, database):
+    """The same flight with the sensed load factor above the relief's target: the FMU's alpha_c
+    is the plain law's, and below the low-load flight's (the relief acted, so the input is
+    wired)."""
+    low = navigation(3990.0)
+    high = dict(low, load_factor=np.full(STEPS + 1, 6.0))  # above (1 - margin) x 5 g
+    params = GuidanceParams()
+    run = simulate(fmu_dir("HvGuidance"), STEPS, inputs=high)
+    assert run.errors() == []
+    outputs = run.outputs((*OUTPUT_NAMES, COMPLETE))
+    relieved, free = expected(high, params, database), expected(low, params, database)
+    assert np.max(np.abs(outputs - relieved)) < 1e-12  # as above
+    alpha = OUTPUT_NAMES.index("alpha_c")
+    assert np.all(outputs[1:, alpha] < free[1:, alpha])
+
+
 def test_a_missing_trajectory_is_rejected_with_its_name(fmu_dir, tmp_path):
     missing = tmp_path / "nowhere.csv"
     run = simulate(fmu_dir("HvGuidance"), 2, inputs=navigation(3999.0, 2),
