@@ -7,6 +7,7 @@ import logging
 import os
 from contextlib import contextmanager
 
+import dask
 from distributed import Client, LocalCluster
 
 from orchestration.errors import ScenarioError
@@ -16,6 +17,14 @@ CONNECT_TIMEOUT = 10.0
 
 WORKER_TIMEOUT = 120.0
 """Seconds to wait for a ``--scheduler``'s first worker."""
+
+LOCAL_CONFIG = {"distributed.worker.profile.enabled": False,
+                "distributed.admin.system-monitor.gil.enabled": False}
+"""Dask settings of a LocalCluster's workers: no statistical profiler (it samples the worker
+thread's stack every 10 ms) and no GIL monitor, whose cost comes out of single-threaded,
+CPU-bound flights (``docs/campaigns.md``, "Throughput"); the dashboard keeps its task stream
+and progress. Workers started by ``dask worker`` take their own settings
+(``DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False``)."""
 
 
 def default_workers() -> int:
@@ -45,8 +54,10 @@ def campaign_client(workers: int | None, scheduler: str | None):
         finally:
             client.close()
         return
-    cluster = LocalCluster(n_workers=workers or default_workers(), threads_per_worker=1,
-                           processes=True, dashboard_address=":0", silence_logs=logging.ERROR)
+    with dask.config.set(LOCAL_CONFIG):  # the nannies hand the workers this configuration
+        cluster = LocalCluster(n_workers=workers or default_workers(), threads_per_worker=1,
+                               processes=True, dashboard_address=":0",
+                               silence_logs=logging.ERROR)
     client = Client(cluster)
     try:
         yield client
