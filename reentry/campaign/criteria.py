@@ -11,8 +11,13 @@ criterion that applies to it:
   limit, and the nominal flights peak at 0.999 to 1.035 of it);
 - terminal state (only when the flights fly the whole trajectory): final altitude, speed,
   flight-path angle and heading within :data:`TERMINAL` of the trajectory's terminal
-  conditions. The commands are flown open loop (no guidance), so these errors measure how far
-  the dispersions carry the vehicle, not a guidance law's accuracy.
+  conditions. Flown open loop (the reference's commands), these errors measure how far the
+  dispersions carry the vehicle, not a guidance law's accuracy.
+
+A guided campaign (the commands from the closed-loop guidance, which ends each flight at V_f)
+is held to the guidance's own requirements instead (:data:`GUIDED`): path peaks within 3 % of
+the limits, at V_f the altitude within 500 m, the flight-path angle within 0.3 deg and the
+heading within 0.5 deg (``docs/guidance.md``).
 
 Each criterion gives, per flight, the ratio of its value to its limit (<= 1 passes), which
 ranks the worst flights.
@@ -33,6 +38,26 @@ PATH_ALLOWANCE = 0.05
 _PROBLEM = ReentryProblem()
 TERMINAL = {"h_m": 2000.0, "V_m_per_s": 150.0, "gamma_deg": 1.0, "psi_deg": 5.0}
 """Allowed terminal errors: altitude [m], speed [m/s], flight-path angle and heading [deg]."""
+
+
+@dataclass(frozen=True)
+class Requirements:
+    """How far a flight may go: ``path_allowance`` over the path limits [1] and the allowed
+    ``terminal`` errors (the units of :data:`TERMINAL`); ``commands`` says how the attitude
+    commands were flown (for the report)."""
+
+    path_allowance: float
+    terminal: dict[str, float]
+    commands: str
+
+
+OPEN_LOOP = Requirements(PATH_ALLOWANCE, TERMINAL,
+                         "the attitude commands are flown open loop (no guidance)")
+GUIDED = Requirements(0.03, {"h_m": 500.0, "V_m_per_s": 150.0, "gamma_deg": 0.3,
+                             "psi_deg": 0.5},
+                      "the commands come from the closed-loop guidance, held to its goals")
+"""A guided flight's requirements (the speed error: the flight must reach V_f, where the
+guidance ends it)."""
 TARGET = {"h_m": _PROBLEM.hf, "V_m_per_s": _PROBLEM.Vf, "gamma_deg": math.degrees(_PROBLEM.gammaf),
           "psi_deg": math.degrees(_PROBLEM.psif)}
 """The reference trajectory's terminal conditions, in the units of the final-state metrics."""
@@ -64,19 +89,21 @@ def terminal_errors(runs: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(columns, index=runs.index)
 
 
-def criteria(runs: pd.DataFrame, whole_flight: bool) -> list[Criterion]:
-    """The criteria whose metrics the runs hold (terminal ones for whole flights only)."""
+def criteria(runs: pd.DataFrame, whole_flight: bool,
+             required: Requirements = OPEN_LOOP) -> list[Criterion]:
+    """The criteria whose metrics the runs hold (terminal ones for whole flights only), under
+    ``required``."""
     found = [Criterion("tracking", f"RMS {angle} error", f"flight.overall.rms_error_deg.{angle}",
                        TRACKING_RMS_DEG, "deg") for angle in ("alpha", "beta", "sigma")]
     labels = {"qbar_Pa": ("peak dynamic pressure", "Pa"), "load_factor_g": ("peak load factor", "g"),
               "heat_flux_W_per_m2": ("peak heat flux", "W/m^2")}
     found += [Criterion("path", labels[name][0], f"flight.peak.{name}",
-                        limit * (1 + PATH_ALLOWANCE), labels[name][1])
+                        limit * (1 + required.path_allowance), labels[name][1])
               for name, limit in PATH_LIMITS.items()]
     if whole_flight:
         found += [Criterion("terminal", f"terminal {name.split('_')[0]} error", f"terminal.{name}",
                             allowed, name.split("_", 1)[1].replace("_per_", "/"))
-                  for name, allowed in TERMINAL.items()]
+                  for name, allowed in required.terminal.items()]
     return [c for c in found if c.column in runs]
 
 

@@ -18,7 +18,8 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from orchestration.campaigns.stats import covariance_ellipse
-from reentry.campaign.criteria import PATH_ALLOWANCE, PATH_LIMITS, TERMINAL, Criterion
+from reentry.campaign.criteria import OPEN_LOOP, PATH_LIMITS, Criterion, Requirements
+from reentry.flight_results import ANGLES, COMMAND_SOURCES
 
 ENVELOPE_PERCENTILES = (1.0, 50.0, 99.0)
 _COLOURS = ("tab:red", "tab:blue", "tab:green", "tab:purple", "tab:orange", "tab:brown")
@@ -52,11 +53,18 @@ def _bands(ax, histories: pd.DataFrame, variants: Sequence[str], values: pd.Seri
         ax.plot(times, median * scale, color=_colour(i), lw=1.0, label=f"{variant} P50 (P1-P99)")
 
 
+def command_source(histories: pd.DataFrame) -> str:
+    """The component whose commands the histories hold: the reference, or the guidance of a
+    guided campaign."""
+    return next(source for source in COMMAND_SOURCES if f"{source}.alpha_c" in histories)
+
+
 def error_envelopes(folder: Path, histories: pd.DataFrame, variants: Sequence[str]) -> str:
     figure = Figure(figsize=(9, 8), layout="constrained")
     axes = figure.subplots(3, 1, sharex=True)
-    for ax, angle in zip(axes, ("alpha", "beta", "sigma"), strict=True):
-        error = histories[f"vehicle.{angle}"] - histories[f"reference.{angle}_c"]
+    source = command_source(histories)
+    for ax, angle in zip(axes, ANGLES, strict=True):
+        error = histories[f"vehicle.{angle}"] - histories[f"{source}.{angle}_c"]
         _bands(ax, histories, variants, error, 180 / math.pi)
         ax.set_ylabel(f"{angle} error [deg]")
         ax.grid(alpha=0.3)
@@ -66,7 +74,8 @@ def error_envelopes(folder: Path, histories: pd.DataFrame, variants: Sequence[st
     return _save(figure, folder, "fig-envelope-errors.png")
 
 
-def load_envelopes(folder: Path, histories: pd.DataFrame, variants: Sequence[str]) -> str:
+def load_envelopes(folder: Path, histories: pd.DataFrame, variants: Sequence[str],
+                   required: Requirements = OPEN_LOOP) -> str:
     figure = Figure(figsize=(9, 8), layout="constrained")
     axes = figure.subplots(3, 1, sharex=True)
     signals = (("vehicle.qbar", "qbar_Pa", 1e-3, "dynamic pressure [kPa]"),
@@ -75,8 +84,9 @@ def load_envelopes(folder: Path, histories: pd.DataFrame, variants: Sequence[str
     for ax, (column, limit, scale, label) in zip(axes, signals, strict=True):
         _bands(ax, histories, variants, histories[column], scale)
         ax.axhline(PATH_LIMITS[limit] * scale, color="k", ls="--", lw=1, label="limit")
-        ax.axhline(PATH_LIMITS[limit] * scale * (1 + PATH_ALLOWANCE), color="k", ls=":", lw=1,
-                   label=f"limit + {PATH_ALLOWANCE:.0%}")
+        allowance = required.path_allowance
+        ax.axhline(PATH_LIMITS[limit] * scale * (1 + allowance), color="k", ls=":", lw=1,
+                   label=f"limit + {allowance:.0%}")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
@@ -111,7 +121,8 @@ def cdfs(folder: Path, runs: pd.DataFrame, variants: Sequence[str],
     return _save(figure, folder, "fig-cdf.png")
 
 
-def terminal_scatter(folder: Path, runs: pd.DataFrame, variants: Sequence[str]) -> str | None:
+def terminal_scatter(folder: Path, runs: pd.DataFrame, variants: Sequence[str],
+                     required: Requirements = OPEN_LOOP) -> str | None:
     pairs = (("terminal.V_m_per_s", "terminal.h_m", "speed error [m/s]", "altitude error [m]"),
              ("terminal.psi_deg", "terminal.gamma_deg", "heading error [deg]",
               "flight-path-angle error [deg]"))
@@ -127,7 +138,7 @@ def terminal_scatter(folder: Path, runs: pd.DataFrame, variants: Sequence[str]) 
             if rows[[x, y]].dropna().shape[0] >= 3:
                 ring = covariance_ellipse(rows[x], rows[y]).boundary()
                 ax.plot(ring[:, 0], ring[:, 1], color=_colour(i), lw=1)
-        dx, dy = TERMINAL[x.split(".")[1]], TERMINAL[y.split(".")[1]]
+        dx, dy = required.terminal[x.split(".")[1]], required.terminal[y.split(".")[1]]
         ax.plot([-dx, dx, dx, -dx, -dx], [-dy, -dy, dy, dy, -dy], "k--", lw=1, label="allowed")
         ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)

@@ -17,16 +17,23 @@ from orchestration.campaigns.report import number, outcome_lines, statistics_lin
 from orchestration.campaigns.results import Campaign
 from orchestration.campaigns.stats import clopper_pearson, spearman
 from reentry.campaign.criteria import (
-    PATH_ALLOWANCE,
-    TERMINAL,
+    GUIDED,
+    OPEN_LOOP,
     TRACKING_RMS_DEG,
     Criterion,
+    Requirements,
     Verdicts,
     criteria,
     judge,
     terminal_errors,
 )
-from reentry.campaign.figures import cdfs, error_envelopes, load_envelopes, terminal_scatter
+from reentry.campaign.figures import (
+    cdfs,
+    command_source,
+    error_envelopes,
+    load_envelopes,
+    terminal_scatter,
+)
 
 KEY_METRICS = {
     "flight.overall.rms_error_deg.alpha": "RMS alpha error [deg]",
@@ -52,20 +59,22 @@ SENSITIVITY_METRICS = ("flight.overall.rms_error_deg.alpha", "flight.overall.rms
 WORST = 10
 
 
-def _criteria_lines(found: list[Criterion], whole_flight: bool) -> list[str]:
+def _criteria_lines(found: list[Criterion], whole_flight: bool,
+                    required: Requirements) -> list[str]:
     lines = ["A flight succeeds when it completed (no FMU failure, divergence or timeout), "
              "stayed inside the aerodynamic database's Mach, alpha and beta range, and meets "
              "every criterion below:", "", "| group | criterion | limit |", "|---|---|---|"]
     lines += [f"| {c.group} | \\|{c.label}\\| | {c.limit:.6g} {c.unit} |" for c in found]
     lines += ["", f"Tracking: RMS over the whole flight, at most {TRACKING_RMS_DEG:g} deg per "
               f"angle. Path limits: the reference trajectory's (120 kPa, 5 g, 1300 kW/m^2) plus "
-              f"{PATH_ALLOWANCE:.0%}: the minimum-time reference rides the heat-flux limit."]
+              f"{required.path_allowance:.0%}: the minimum-time reference rides the heat-flux "
+              "limit."]
     if whole_flight:
         lines.append("Terminal: final state against the trajectory's terminal conditions "
                      "(30 km, 2300 m/s, -1.9 deg, 55 deg), within "
                      + ", ".join(f"{v:g} {k.split('_', 1)[1].replace('_per_', '/')}"
-                                 for k, v in TERMINAL.items())
-                     + "; the attitude commands are flown open loop (no guidance).")
+                                 for k, v in required.terminal.items())
+                     + f"; {required.commands}.")
     else:
         lines.append("Terminal criteria not applied: the flights stop before the trajectory's "
                      "end (--stop-time).")
@@ -127,15 +136,18 @@ def write_report(folder: Path, campaign: Campaign) -> list[str]:
     runs = pd.concat([campaign.runs, terminal_errors(campaign.runs)], axis=1)
     manifest = campaign.manifest
     whole_flight = manifest.get("stop_time") is None
-    found = criteria(runs, whole_flight)
+    histories = campaign.histories
+    guided = not histories.empty and command_source(histories) == "guidance"
+    required = GUIDED if guided else OPEN_LOOP
+    found = criteria(runs, whole_flight, required)
     verdicts = judge(runs, found)
     variants = campaign.variants
     files = []
     if not campaign.histories.empty:
         files += [error_envelopes(folder, campaign.histories, variants),
-                  load_envelopes(folder, campaign.histories, variants)]
+                  load_envelopes(folder, campaign.histories, variants, required)]
     files.append(cdfs(folder, runs, variants, found))
-    terminal = terminal_scatter(folder, runs, variants) if whole_flight else None
+    terminal = terminal_scatter(folder, runs, variants, required) if whole_flight else None
     files += [terminal] if terminal else []
     tabulated = {m: label for m, label in KEY_METRICS.items()
                  if m in runs and (whole_flight or not m.startswith("terminal."))}
@@ -149,7 +161,7 @@ def write_report(folder: Path, campaign: Campaign) -> list[str]:
         f"(paired: every law flies the same sampled vehicles), over {stop}; "
         f"{len(runs)} flights recorded.", "",
         "Command: `" + " ".join(manifest["command"]) + "`", "",
-        "## Success criteria", "", *_criteria_lines(found, whole_flight), "",
+        "## Success criteria", "", *_criteria_lines(found, whole_flight, required), "",
         "## Outcomes and success rates", "", *outcome_lines(campaign), "",
         *_success_lines(runs, verdicts, variants, found), "",
         "## Statistics of the key metrics (completed flights)", "",

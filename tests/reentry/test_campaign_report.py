@@ -14,7 +14,7 @@ from orchestration.campaigns.application import installed_application
 from orchestration.campaigns.results import FLIGHT_COLUMNS, Campaign
 from orchestration.campaigns.stats import clopper_pearson
 from reentry.campaign import HISTORY, NOISE_SEEDS, variant
-from reentry.campaign.criteria import TARGET, criteria, judge, terminal_errors
+from reentry.campaign.criteria import GUIDED, TARGET, criteria, judge, terminal_errors
 from reentry.campaign.report import write_report
 
 VARIANTS = ("NDI-TW", "INDI-TW")
@@ -35,7 +35,7 @@ def _row(run: int, law: str, rms: float, heat: float, status: str = "completed")
     return row
 
 
-def _campaign(tmp_path) -> Campaign:
+def _campaign(tmp_path, source: str = "reference") -> Campaign:
     rows = []
     for run in range(20):
         rows.append(_row(run, "NDI-TW", 0.2 + run * 0.05, 1.3e6))  # runs >= 17 over 1 deg
@@ -45,7 +45,7 @@ def _campaign(tmp_path) -> Campaign:
     times = np.arange(0.0, 5.0, 0.5)
     histories = pd.DataFrame([{"run": r["run"], "variant": r["variant"], "time": t,
                                **{f"vehicle.{a}": 0.1 * t for a in ("alpha", "beta", "sigma")},
-                               **{f"reference.{a}_c": 0.1 * t - 0.01 * r["run"]
+                               **{f"{source}.{a}_c": 0.1 * t - 0.01 * r["run"]
                                   for a in ("alpha", "beta", "sigma")},
                                "vehicle.qbar": 1e4 * t, "vehicle.load_factor": t,
                                "vehicle.heat_flux": 2e5 * t} for r in rows for t in times])
@@ -71,6 +71,21 @@ def test_the_verdicts_follow_the_stated_limits(tmp_path):
     assert verdicts.worst_ratio[indi.index[7]] == math.inf
     assert verdicts.worst_criterion[indi.index[4]] == "peak heat flux"
     assert criteria(runs, whole_flight=False) == [c for c in found if c.group != "terminal"]
+
+
+def test_a_guided_campaign_is_held_to_the_guidance_goals(tmp_path):
+    """Histories with the guidance's commands: the report's terminal and path limits are the
+    guidance's (500 m, 0.3 deg, 0.5 deg; 3 %), and a flight 1 deg off in flight-path angle at
+    V_f fails them where the open-loop box (1 deg) lets it pass."""
+    campaign = _campaign(tmp_path, "guidance")
+    write_report(tmp_path, campaign)
+    report = (tmp_path / "report.md").read_text()
+    assert "| terminal | \\|terminal gamma error\\| | 0.3 deg |" in report
+    assert "| path | \\|peak heat flux\\| | 1.339e+06 W/m^2 |" in report  # 1300 kW/m^2 + 3 %
+    assert "held to its goals" in report
+    runs = pd.concat([campaign.runs, terminal_errors(campaign.runs)], axis=1)
+    assert not judge(runs, criteria(runs, True, GUIDED)).success.any()  # every final gamma +1
+    assert judge(runs, criteria(runs, True)).success.any()
 
 
 def test_the_report_states_rates_intervals_and_replays_the_worst(tmp_path):
