@@ -7,7 +7,9 @@ prints with %.17g (a lossless round trip), so their outputs must be equal bit fo
 from __future__ import annotations
 
 import csv
+import os
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -91,9 +93,16 @@ def test_without_the_preload_dlopen_fails_in_one_line(host, fmu_dir):
 
 def test_without_pythonpath_the_vehicle_misses_casadi(host, fmu_dir):
     """Preload and PYTHONHOME only: the embedded interpreter sees the base installation's
-    site-packages, not the virtualenv's. Skipped where the base Python has casadi itself."""
+    site-packages, not the virtualenv's. Skipped where the base Python has casadi itself. The
+    virtualenv's bin folder is taken off PATH: first on PATH (an activated virtualenv), its
+    python3 and pyvenv.cfg give the embedded interpreter the virtualenv's site-packages even
+    without PYTHONPATH (measured; docs/interop_chost.md)."""
     environment = host_environment()
     del environment["PYTHONPATH"]
+    venv_bin = Path(sys.prefix) / "bin"
+    environment["PATH"] = os.pathsep.join(
+        entry for entry in environment.get("PATH", "").split(os.pathsep)
+        if entry and Path(entry).resolve() != venv_bin.resolve())
     base_python = Path(environment["PYTHONHOME"].split(":")[0]) / "bin" / "python3"
     probe = subprocess.run([str(base_python), "-c", "import casadi"], capture_output=True, env=environment)
     if probe.returncode == 0:

@@ -94,6 +94,7 @@ PARAMETER_CASES: dict[str, tuple[object, dict[str, object]]] = {
     "varpi": (0.02, {}),
     "dt": (0.004, {"lpf_cutoff": 20.0}),
     "lpf_cutoff": (15.0, {}),
+    "nullspace_washout": (20.0, {}),  # the default law INDI-TW; 20/s so a short run shows it
     "nominal_Ixx": (150.0, {}),
     "nominal_Iyy": (5650.0, {}),
     "nominal_Izz": (5650.0, {}),

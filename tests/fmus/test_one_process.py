@@ -125,12 +125,13 @@ def test_four_fmus_and_a_second_instance_fly_the_monolithic_loop_bit_for_bit(
 
 @pytest.mark.slow
 def test_fmus_run_without_the_repository_or_its_packages(fmu_path, tmp_path):
-    """In a fresh interpreter that cannot import hvfmu or fmus, from another folder."""
+    """In a fresh interpreter that cannot import hvfmu or fmus, from another folder (the five
+    FMUs)."""
     flight_condition = {"mach": 10.0, "V": 3000.0, "qbar": 2e4, "h": 4e4, "alpha": D(8),
                         "alpha_c": D(9)}  # fmt: skip
     runs = {fmu_path(m).as_posix(): values for m, values in (
         ("HvVehicle", {}), ("HvActuator", {"delta_cmd_1": 0.1}), ("HvReference", {}),
-        ("HvController", flight_condition))}  # fmt: skip
+        ("HvController", flight_condition), ("HvGuidance", {"h": 5.98e4, "V": 3999.0}))}  # fmt: skip
     script = textwrap.dedent(f"""
         import importlib.abc, sys
 
@@ -147,7 +148,9 @@ def test_fmus_run_without_the_repository_or_its_packages(fmu_path, tmp_path):
             assert len(result) == 5, path
             assert all(result[c][-1] == result[c][-1] for c in result.dtype.names), path
         loaded = sorted({{m.split(".")[0] for m in sys.modules}} & {{"hvfmu", "fmus"}})
-        print("ok", loaded)
+        print("ok", loaded, flush=True)
+        import os
+        os._exit(0)  # no interpreter teardown after pythonfmu FMUs (it can abort: run.py)
     """)
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     done = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, env=env,
