@@ -67,6 +67,7 @@ def main() -> None:
     parser.add_argument("--singles", type=int, default=2, help="timed single flights of each kind")
     args = parser.parse_args()
     flights = args.flights or 4 * args.workers
+    per_process = max(1, flights // args.workers)  # the independent processes' timed flights
     print(_load(), flush=True)
     archive = prepare(REPO / "ssp" / "nominal.ssp")
     data = archive.read_bytes()
@@ -75,7 +76,10 @@ def main() -> None:
     dispersions = load_dispersions(REPO / "ssp" / "dispersions" / "aero-inertia.toml")
     types = check_against(dispersions, application.noise_seeds, bound_system(scenario))
     plan = draw(dispersions, application.noise_seeds, types,
-                1 + args.singles + args.workers * (2 + flights) + flights, seed=1)
+                # the start-up, the singles, each independent process's warm-up and flights,
+                # each worker's warm-up, the campaign's flights
+                1 + args.singles + args.workers * (1 + per_process) + args.workers + flights,
+                seed=1)
     variants = application.variants(["INDI-TW"])  # the application's own --set for the law
     sets = [(*variants["INDI-TW"], *texts) for texts in plan.texts]
     settings = FlightSettings(application.history, 0.5, 3600.0)
@@ -100,7 +104,6 @@ def main() -> None:
           f"cold (run.py per flight)", flush=True)
 
     first = 1 + args.singles
-    per_process = max(1, flights // args.workers)
     batches = [[task(first + k * (1 + per_process) + j) for j in range(1 + per_process)]
                for k in range(args.workers)]
     with multiprocessing.get_context("spawn").Pool(args.workers) as pool:

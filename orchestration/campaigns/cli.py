@@ -45,7 +45,6 @@ from orchestration.campaigns.results import (
 from orchestration.campaigns.runner import FlightSettings, fly_all
 from orchestration.campaigns.worker import Scenario, digest_of
 from orchestration.errors import (
-    EXIT_BAD_INPUT,
     EXIT_FAILED,
     EXIT_INTERRUPTED,
     EXIT_OK,
@@ -271,8 +270,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             return _campaign(args, prepared, application, log)
         except ScenarioError as exc:  # an unreachable scheduler: nothing was flown
-            print(f"error: {exc}", file=sys.stderr)
-            return EXIT_BAD_INPUT
+            return report_setup_error(exc)
     finally:
         if previous is not None:
             signal.signal(signal.SIGINT, previous)

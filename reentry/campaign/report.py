@@ -143,9 +143,9 @@ def write_report(folder: Path, campaign: Campaign) -> list[str]:
     verdicts = judge(runs, found)
     variants = campaign.variants
     files = []
-    if not campaign.histories.empty:
-        files += [error_envelopes(folder, campaign.histories, variants),
-                  load_envelopes(folder, campaign.histories, variants, required)]
+    if not histories.empty:
+        files += [error_envelopes(folder, histories, variants),
+                  load_envelopes(folder, histories, variants, required)]
     files.append(cdfs(folder, runs, variants, found))
     terminal = terminal_scatter(folder, runs, variants, required) if whole_flight else None
     files += [terminal] if terminal else []

@@ -134,8 +134,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         extra = [line for folder in args.campaign
                  for line in campaign_section(args.out, flights, folder)]
     except ScenarioError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return report_setup_error(exc)
     report = write_report(args.out, flights, verdicts, drawn,
                           _header(args, time.perf_counter() - started), extra)
     print(report)
