@@ -11,15 +11,18 @@
 3. with ``--profile``: where the co-simulation's time goes, per component and call (set inputs,
    doStep, get outputs, in microseconds per step) and the rest (startup and the master).
 
-Each flight runs in a fresh process, so neither inherits the other's imports or caches; two
-times are printed for each: the flight itself (from the master's or the harness's start) and
-the whole process (interpreter start and imports included, as a user waits for it). Both are the
-best of ``--repeat`` runs (the machine is shared), with the flight's CPU time beside its wall time
-(the main thread's, ``time.thread_time``: what the flight itself computed, less disturbed by
-other work on a loaded machine); the load average (``os.getloadavg``) is printed before and
-after. Goals: the compiled flight at least 3 times faster than the
-CasADi-evaluated one (issue 14), within 25 % of the harness (issue 5). ``python
-benchmarks/bench_cosim.py [--scenario NAME] [--stop-time T] [--repeat R] [--profile]``
+Each flight runs in a fresh process, so neither inherits the other's imports or caches. Three
+times are printed for each: the stepping loop (from the moment every FMU accepted its set-up,
+the master's ``started`` callback, to the last step; the harness's loop likewise), the flight
+(from the master's or the harness's start: loading, instantiation and initialization included)
+and the whole process (interpreter start and imports included, as a user waits for it). The
+three kinds of flight are run in turn, ``--repeat`` rounds of all three, so that a change in the
+host's speed during the benchmark (a shared machine's is large) falls on all three alike; the
+best of each is kept, with its CPU time (the main thread's, ``time.thread_time``). The load
+average (``os.getloadavg``) is printed before and after. Goals: the compiled stepping loop at
+least 3 times faster than the CasADi-evaluated one (issue 14), the compiled flight within 25 %
+of the harness (issue 5). ``python benchmarks/bench_cosim.py [--scenario NAME] [--stop-time T]
+[--repeat R] [--profile]``
 """
 
 from __future__ import annotations
@@ -89,14 +92,21 @@ def cosimulation(archive: Path, stop_time: float | None, profile: bool, keep: Pa
 
     system = _system(archive, stop_time)
     master = TimedMaster(system) if profile else Master(system)
+    looping: list[float] = []
+
+    def started() -> None:
+        looping.extend((time.perf_counter(), time.thread_time()))
+
     with master:
-        started, cpu_started = time.perf_counter(), time.thread_time()
-        outcome = master.run()
-        wall, cpu = time.perf_counter() - started, time.thread_time() - cpu_started
+        begun, cpu_begun = time.perf_counter(), time.thread_time()
+        outcome = master.run(started=started)
+        ended, cpu_ended = time.perf_counter(), time.thread_time()
     if outcome.status != "completed":
         raise SystemExit(f"co-simulation {outcome.status}: {outcome.message}")
     np.save(keep, outcome.results.values)
-    return {"flight_s": wall, "cpu_s": cpu, "steps": outcome.steps_completed, "step_size": system.step_size,
+    return {"flight_s": ended - begun, "cpu_s": cpu_ended - cpu_begun,
+            "loop_s": ended - looping[0], "loop_cpu_s": cpu_ended - looping[1],
+            "steps": outcome.steps_completed, "step_size": system.step_size,
             "order": list(system.execution_order), "spent": dict(getattr(master, "spent", {}))}
 
 
@@ -114,13 +124,14 @@ def harness(archive: Path, stop_time: float | None) -> dict:
     parameters = {f"{v.component}.{v.variable.name}": v.value for v in system.start_values}
     components = harness_components(parameters, AeroDatabase.load())
     reference = ReferenceTrajectory.load()
-    flying = time.perf_counter()
+    flying, cpu_flying = time.perf_counter(), time.thread_time()
     steps = step_count(system.start_time, system.stop_time, system.step_size)  # the master's
     result = fly(*components, reference.evaluate, steps * system.step_size, system.step_size)
-    ended, cpu = time.perf_counter(), time.thread_time() - cpu_started
+    ended, cpu_ended = time.perf_counter(), time.thread_time()
     if not result.completed:
         raise SystemExit(f"harness flight stopped: {result.message}")
-    return {"flight_s": ended - started, "cpu_s": cpu, "loop_s": ended - flying,
+    return {"flight_s": ended - started, "cpu_s": cpu_ended - cpu_started,
+            "loop_s": ended - flying, "loop_cpu_s": cpu_ended - cpu_flying,
             "steps": len(result.time) - 1}
 
 
@@ -134,8 +145,8 @@ def _child(args: argparse.Namespace) -> None:
     os._exit(0)  # pythonfmu FMUs may be loaded in this process (docs/orchestration.md)
 
 
-def _measure(mode: str, archive: Path, args: argparse.Namespace, keep: Path) -> dict:
-    """Best (shortest flight) of ``--repeat`` fresh processes; adds the process wall time."""
+def _run_child(mode: str, archive: Path, args: argparse.Namespace, keep: Path) -> dict:
+    """One flight of ``mode`` in a fresh process; adds the process wall time."""
     command = [sys.executable, str(Path(__file__).resolve()), "--child", mode,
                "--archive", str(archive), "--keep", str(keep)]
     if args.stop_time is not None:
@@ -143,17 +154,26 @@ def _measure(mode: str, archive: Path, args: argparse.Namespace, keep: Path) -> 
     if args.profile and mode in _COSIMULATIONS:
         command.append("--profile")
     env = dict(os.environ, HVFMU_COMPILED="0" if mode == "evaluated" else "1")
-    reports = []
+    started = time.perf_counter()
+    done = subprocess.run(command, capture_output=True, text=True, check=False, cwd=REPO, env=env)
+    if done.returncode != 0:
+        raise SystemExit(f"{mode} run failed: {done.stderr.strip()}")
+    report = json.loads(done.stdout.strip().splitlines()[-1])
+    report["process_s"] = time.perf_counter() - started
+    return report
+
+
+def _measure(modes: tuple[str, ...], archive: Path, args: argparse.Namespace,
+             kept: Path) -> dict[str, dict]:
+    """``--repeat`` rounds of one flight of each mode in turn; the best (shortest stepping
+    loop) of each mode."""
+    best: dict[str, dict] = {}
     for _ in range(args.repeat):
-        started = time.perf_counter()
-        done = subprocess.run(command, capture_output=True, text=True, check=False, cwd=REPO,
-                              env=env)
-        if done.returncode != 0:
-            raise SystemExit(f"{mode} run failed: {done.stderr.strip()}")
-        report = json.loads(done.stdout.strip().splitlines()[-1])
-        report["process_s"] = time.perf_counter() - started
-        reports.append(report)
-    return min(reports, key=lambda report: report["flight_s"])
+        for mode in modes:
+            report = _run_child(mode, archive, args, kept / f"{mode}.npy")
+            if mode not in best or report["loop_s"] < best[mode]["loop_s"]:
+                best[mode] = report
+    return best
 
 
 def main() -> None:
@@ -174,8 +194,7 @@ def main() -> None:
     archive = ensure_built(REPO / "ssp" / f"{args.scenario}.ssp")
     load_before = os.getloadavg()
     kept = Path(tempfile.mkdtemp(prefix="bench_cosim_values_"))
-    flights = {mode: _measure(mode, archive, args, kept / f"{mode}.npy")
-               for mode in (*_COSIMULATIONS, "harness")}
+    flights = _measure((*_COSIMULATIONS, "harness"), archive, args, kept)
     load_after = os.getloadavg()
     cosim, evaluated, plain = flights["compiled"], flights["evaluated"], flights["harness"]
     steps = cosim["steps"]
@@ -187,21 +206,21 @@ def main() -> None:
     print(f"{args.scenario}: {steps} steps of {cosim['step_size']} s "
           f"({steps * cosim['step_size']:.2f} s of flight), best of {args.repeat}; load average "
           f"{_load(load_before)} before, {_load(load_after)} after ({os.cpu_count()} CPUs)")
-    print(f"  {'':41s} {'flight':>8s} {'us/step':>8s} {'CPU':>8s} {'us/step':>8s} {'process':>8s}")
+    print(f"  {'':41s} {'loop':>8s} {'us/step':>8s} {'CPU':>8s} {'flight':>8s} "
+          f"{'CPU':>8s} {'process':>8s}")
     for label, report in (("co-simulation, compiled functions", cosim),
                           ("co-simulation, CasADi evaluation", evaluated),
                           ("plain-Python harness (CasADi evaluation)", plain)):
-        print(f"  {label:41s} {report['flight_s']:7.2f}s {report['flight_s'] / steps * 1e6:8.1f} "
-              f"{report['cpu_s']:7.2f}s {report['cpu_s'] / steps * 1e6:8.1f} "
+        print(f"  {label:41s} {report['loop_s']:7.2f}s {report['loop_s'] / steps * 1e6:8.1f} "
+              f"{report['loop_cpu_s']:7.2f}s {report['flight_s']:7.2f}s {report['cpu_s']:7.2f}s "
               f"{report['process_s']:7.2f}s")
-    print(f"  harness stepping loop alone               {plain['loop_s']:7.2f}s "
-          f"{plain['loop_s'] / steps * 1e6:8.1f}")
-    print(f"  ratio CasADi evaluation / compiled     {evaluated['flight_s'] / cosim['flight_s']:7.2f}"
-          f" (CPU {evaluated['cpu_s'] / cosim['cpu_s']:.2f})   goal >= {GOAL_SPEEDUP:g} "
+    print(f"  ratio CasADi evaluation / compiled, loop {evaluated['loop_s'] / cosim['loop_s']:6.2f}"
+          f" (CPU {evaluated['loop_cpu_s'] / cosim['loop_cpu_s']:.2f}; flight "
+          f"{evaluated['flight_s'] / cosim['flight_s']:.2f})   goal >= {GOAL_SPEEDUP:g} "
           "(moonshot 5)")
-    print(f"  ratio compiled / harness               {cosim['flight_s'] / plain['flight_s']:7.2f} "
-          f"(CPU {cosim['cpu_s'] / plain['cpu_s']:.2f}; CasADi evaluation / harness "
-          f"{evaluated['flight_s'] / plain['flight_s']:.2f})")
+    print(f"  ratio compiled / harness, flight       {cosim['flight_s'] / plain['flight_s']:7.2f} "
+          f"(CPU {cosim['cpu_s'] / plain['cpu_s']:.2f}; loop "
+          f"{cosim['loop_s'] / plain['loop_s']:.2f})")
     print(f"  compiled vs CasADi evaluation: {int(np.count_nonzero(difference))} of "
           f"{difference.size} recorded values differ; largest |difference| "
           f"{difference.max():.3g}, relative {(difference / scale).max():.3g}")
@@ -213,8 +232,10 @@ def main() -> None:
         for name in report["order"]:
             row = [spent.get(f"{name}.{call}", 0.0) / steps * 1e6 for call in _CALLS]
             print(f"    {name:34s} {row[0]:8.1f} {row[1]:8.1f} {row[2]:8.1f}")
-        rest = report["flight_s"] - sum(spent.values())
-        print(f"    startup (load, instantiate, initialize) and the master: {rest:.2f} s")
+        rest = (report["loop_s"] - sum(spent.values())) / steps * 1e6
+        startup = report["flight_s"] - report["loop_s"]
+        print(f"    the master's own loop: {rest:.1f} us per step; startup (load, instantiate, "
+              f"initialize): {startup:.2f} s")
 
 
 if __name__ == "__main__":

@@ -5,10 +5,11 @@ Run: ``python benchmarks/bench_fmi.py [--dist DIR] [--steps N]``. Builds the FMU
 each FMU, the same component with the same inputs is stepped N times
 
 - directly: the hvfmu object's step and the reading of its outputs (what a monolithic loop does);
-- through FMI: ``fmi2SetReal`` of the inputs, ``fmi2DoStep``, ``fmi2GetReal`` of all outputs, via
-  FMU2Slave's status-checked calls on value-reference and value arrays prepared once (what the
-  co-simulation master does per step); FMI 3.0: ``fmi3SetFloat64``, ``fmi3DoStep``,
-  ``fmi3GetFloat64`` likewise.
+- through FMI: ``fmi2SetReal`` of the inputs, ``fmi2DoStep``, ``fmi2GetReal`` of all outputs,
+  through the master's own adapter (:mod:`orchestration.fmi`: the typed ctypes functions called
+  directly with the status checked, value-reference and value arrays prepared once: exactly
+  the master's calls per step, less its gathering of inputs); FMI 3.0: ``fmi3SetFloat64``,
+  ``fmi3DoStep``, ``fmi3GetFloat64`` likewise.
 
 The two are timed alternately, in CPU time of the calling thread (``time.thread_time``: the
 FMU's Python runs in it; other work on a loaded machine disturbs it less than wall time), and
@@ -23,8 +24,6 @@ reference FMU plays back a synthetic table written for the run.
 from __future__ import annotations
 
 import argparse
-import ctypes
-import functools
 import json
 import math
 import os
@@ -34,9 +33,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2True, fmi2ValueReference
-from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64
+from fmpy import extract
 
 from fmus.build import DIST, build
 from fmus.runtime.compiled import compiled_functions
@@ -45,6 +42,7 @@ from hvfmu.aero.database import AeroDatabase
 from hvfmu.control.controller import AttitudeController, ControllerParams
 from hvfmu.dynamics.vehicle import Vehicle, VehicleParams
 from hvfmu.guidance.reference import ReferenceTrajectory
+from orchestration.fmi import FMI3_AS_FMI2, open_fmu, open_slave
 
 DT = 0.005
 BUDGET = 0.25
@@ -102,67 +100,45 @@ def direct_run(make: Callable[[], Callable[[float, list[float]], object]],
 
 
 class FmiRun:
-    """One FMU2Slave (FMI 3.0: FMU3Slave) instance stepped through fmpy with value-reference and
-    value arrays prepared once: per step set the inputs, doStep, get all outputs."""
+    """One FMU instance stepped the way the master steps it (:mod:`orchestration.fmi`'s adapter:
+    the typed ctypes functions called directly, status checked, value-reference and value
+    arrays prepared once): per step set the inputs, doStep, get all Real outputs."""
 
     def __init__(self, fmu: Path, start_values: dict[str, object]) -> None:
-        self.description = read_model_description(fmu)
-        self.directory = extract(fmu)
+        self.package = open_fmu(fmu, Path(tempfile.mkdtemp(prefix="bench_fmi_")), fmu.stem)
+        variables = self.package.model_description.modelVariables
         self.start_values = start_values
-        variables = self.description.modelVariables
         self.variables = {v.name: v for v in variables}
         self.inputs = [v.valueReference for v in variables if v.causality == "input"]
-        self.outputs = [v.valueReference for v in variables if v.causality == "output"]
+        self.outputs = [v.valueReference for v in variables
+                        if v.causality == "output" and v.type in ("Real", "Float64")]
         self.count = 0
 
     def __call__(self, inputs: Inputs) -> float:
         """Microseconds per step of a fresh instance (instantiation and initialization untimed)."""
         self.count += 1
-        fmi3 = self.description.fmiVersion == "3.0"
-        slave = (FMU3Slave if fmi3 else FMU2Slave)(
-            guid=self.description.guid, unzipDirectory=self.directory,
-            modelIdentifier=self.description.coSimulation.modelIdentifier,
-            instanceName=f"bench{self.count}")  # fmt: skip
-        slave.instantiate(loggingOn=True)
-        if not fmi3:
-            slave.setupExperiment(startTime=0.0)
-        slave.enterInitializationMode()
+        slave = open_slave(self.package, f"bench{self.count}")
+        slave.instantiate()
+        slave.setup_experiment(0.0, len(inputs) * DT)
+        slave.enter_initialization_mode()
         for name, value in self.start_values.items():
-            setter = {"Real": slave.setReal, "String": slave.setString}[self.variables[name].type]
-            setter([self.variables[name].valueReference], [value])
-        slave.exitInitializationMode()
-        n_in, n_out = len(self.inputs), len(self.outputs)
-        vr_in = (fmi2ValueReference * n_in)(*self.inputs)  # fmi3ValueReference is the same
-        vr_out = (fmi2ValueReference * n_out)(*self.outputs)
-        values_in, values_out = (fmi2Real * n_in)(), (fmi2Real * n_out)()  # = fmi3Float64
-        component = slave.component
-        if fmi3:
-            flags, end = [fmi3Boolean() for _ in range(3)], fmi3Float64()
-            out = [ctypes.byref(f) for f in flags] + [ctypes.byref(end)]
-            set_in = functools.partial(slave.fmi3SetFloat64, component, vr_in, n_in, values_in, n_in)
-            get_out = functools.partial(slave.fmi3GetFloat64, component, vr_out, n_out, values_out,
-                                        n_out)  # fmt: skip
-            do_step = functools.partial(slave.fmi3DoStep, component)
-            step_args = (True, *out)
-        else:
-            set_in = functools.partial(slave.fmi2SetReal, component, vr_in, n_in, values_in)
-            get_out = functools.partial(slave.fmi2GetReal, component, vr_out, n_out, values_out)
-            do_step = functools.partial(slave.fmi2DoStep, component)
-            step_args = (fmi2True,)
+            variable = self.variables[name]
+            slave.set_values(FMI3_AS_FMI2.get(variable.type, variable.type),
+                             [variable.valueReference], [value])
+        slave.exit_initialization_mode()
+        values_in, values_out = np.zeros(len(self.inputs)), np.zeros(len(self.outputs))
+        set_in = slave.writer("Real", self.inputs, values_in) if self.inputs else None
+        get_out = slave.reader("Real", self.outputs, values_out)
+        do_step = slave.stepper()
         start = time.thread_time()
         for k, u in enumerate(inputs):
-            if n_in:
+            if set_in is not None:
                 values_in[:] = u
                 set_in()
-            do_step(k * DT, DT, *step_args)
+            do_step(k * DT, DT)
             get_out()
         elapsed = (time.thread_time() - start) / len(inputs) * 1e6
-        slave.terminate()
-        # the library stays loaded (docs/orchestration.md, "Process exit")
-        if fmi3:
-            slave.fmi3FreeInstance(component)
-        else:
-            slave.freeInstance()
+        slave.close()  # the library stays loaded (docs/orchestration.md, "Process exit")
         return elapsed
 
 

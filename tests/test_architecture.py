@@ -41,6 +41,8 @@ DEFERRED = {
     "orchestration/results.py": "scipy.io serves only --mat and costs 0.4 s of every start",
     "hvfmu/guidance/solve.py": "matplotlib only for the command line's plot (0.5 s of every "
                                "import of the solver otherwise)",
+    "hvfmu/aero/database.py": "scipy.interpolate only to fit the splines (0.4-0.6 s of every "
+                              "start of an FMU that runs its compiled functions otherwise)",
 }
 """Files whose function-level imports of required packages are known, with the reason (each
 also says it in a comment at the import)."""

@@ -30,7 +30,6 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
-from scipy.interpolate import make_interp_spline
 
 SCHEMA = "hvfmu-aero-database/2"
 COEFFICIENTS = ("CX", "CY", "CZ", "Cl", "Cm", "Cn")
@@ -214,6 +213,10 @@ def _clamp(value, lower: float, upper: float):
 def tensor_spline(name: str, grids: Sequence[np.ndarray], values: np.ndarray) -> ca.Function:
     """Cubic not-a-knot tensor B-spline through ``values`` (n_out, n1, n2, ...) on ``grids``: the
     database's interpolation, as a bare CasADi ``BSpline`` function (MX only)."""
+    # Imported here: scipy.interpolate costs 0.4-0.6 s to import, and a process that runs only
+    # compiled functions (an FMU with its library) never fits a spline.
+    from scipy.interpolate import make_interp_spline
+
     coefficients = np.asarray(values, dtype=float)
     knots = []
     for axis, grid in enumerate(grids):

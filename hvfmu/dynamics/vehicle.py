@@ -152,9 +152,10 @@ class Vehicle:
                  functions: Mapping[str, ca.Function] | None = None) -> None:
         self.params = params or VehicleParams()
         self.database = database or AeroDatabase.load()
-        step_fn, rate_fn = _functions(self.database, self.params.substeps)
         if functions and self.params.substeps == COMPILED_SUBSTEPS:
             step_fn, rate_fn = functions["vehicle_step"], functions["vehicle_rate"]
+        else:  # built only when evaluated (0.3 s: the interpolants and the step's graph)
+            step_fn, rate_fn = _functions(self.database, self.params.substeps)
         self.time = 0.0
         self.state = self.params.initial_state()
         self.derived = np.zeros(len(DERIVED_OUTPUTS))
