@@ -183,7 +183,7 @@ def main() -> None:
               f"{max_abs_difference(run.results, reference.results):.3g} | {same_clock} | "
               f"{run.run_s:.2f} | {run.process_s:.2f} | {run.cpu_s:.2f} | "
               f"{run.run_s / reference.run_s:.2f} ({run.cpu_s / reference.cpu_s:.2f}) |")
-    budget(archive, args, runs, work)
+    budget(archive, args, runs, work, tuple(engines))
     print(f"load average {_load(load_before)} before, {_load(os.getloadavg())} after "
           f"({os.cpu_count()} CPUs)")
 
@@ -192,11 +192,12 @@ def _load(load: tuple[float, float, float]) -> str:
     return "/".join(f"{value:.1f}" for value in load)
 
 
-def budget(archive: Path, args: argparse.Namespace, runs: dict[str, Timed], work: Path) -> None:
-    """Print the per-step budget table (module docstring)."""
-    short = configurations(archive, args.short)
+def budget(archive: Path, args: argparse.Namespace, runs: dict[str, Timed], work: Path,
+           engines: tuple[Engine, ...]) -> None:
+    """Print the per-step budget table (module docstring) for the runs of ``engines``."""
+    short = configurations(archive, args.short, engines)
     short_runs = {label: timed_run(command, work / f"{label}-short", args.repeat)
-                  for label, (command, _) in short.items()}
+                  for label, (command, _, _) in short.items()}
     done = subprocess.run([sys.executable, str(REPO / "benchmarks" / "bench_fmi.py"), "--json",
                            *FMI2_MODELS], cwd=REPO, capture_output=True, text=True, check=False)
     if done.returncode != 0:

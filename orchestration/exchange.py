@@ -5,9 +5,10 @@ All outputs of all components live in two numpy stores: ``real`` (float64, FMI R
 the stores, shared with the ctypes arrays fmpy passes to ``fmi2Get*``: reading outputs writes
 straight into the store. Connected inputs have their own buffers, filled by ``numpy.take``
 from the store (then ``factor * value + offset`` where a connection converts units or has an
-``ssc:LinearTransformation``) and sent with ``fmi2Set*``. Everything is prepared once; a
-cycle builds no Python containers. Unconnected inputs are never written: they keep their
-start values.
+``ssc:LinearTransformation``) and sent with ``fmi2Set*``; inputs that are a run of the store in
+order, unconverted (the fins a component passes on), are sent from the store itself.
+Everything is prepared once; a cycle builds no Python containers. Unconnected inputs are never
+written: they keep their start values.
 """
 
 from __future__ import annotations
@@ -96,16 +97,23 @@ class ComponentPort:
                 continue
             store_name = _STORE_OF[value_type]
             store = self._stores.array(store_name)
-            buffer = np.zeros(len(links), dtype=STORE_DTYPE[value_type])
             sources = np.array([self._stores.slot(k.source, k.source_variable.name).index
                                 for k in links], dtype=np.intp)
-            setters.append(functools.partial(np.take, store, sources, out=buffer, mode="clip"))
             factors = np.array([k.factor for k in links])
             offsets = np.array([k.offset for k in links])
-            if np.any(factors != 1.0):
-                setters.append(functools.partial(np.multiply, buffer, factors, out=buffer))
-            if np.any(offsets != 0.0):
-                setters.append(functools.partial(np.add, buffer, offsets, out=buffer))
+            run = np.arange(sources[0], sources[0] + len(sources))
+            if (np.array_equal(sources, run) and np.all(factors == 1.0)
+                    and np.all(offsets == 0.0)):
+                # a run of the store, in order and unconverted: sent straight from the store
+                buffer = store[sources[0]:sources[0] + len(sources)]
+            else:
+                buffer = np.zeros(len(links), dtype=STORE_DTYPE[value_type])
+                setters.append(functools.partial(np.take, store, sources, out=buffer,
+                                                 mode="clip"))
+                if np.any(factors != 1.0):
+                    setters.append(functools.partial(np.multiply, buffer, factors, out=buffer))
+                if np.any(offsets != 0.0):
+                    setters.append(functools.partial(np.add, buffer, offsets, out=buffer))
             setters.append(self.adapter.writer(
                 value_type, [k.target_variable.reference for k in links], buffer))
         self.set_calls = tuple(setters)
