@@ -14,7 +14,9 @@ recorded signal (rows matched by step) from our Jacobi run with the default cloc
 our Jacobi run with the engine's clock, the run's wall time (our ``Master.run``: loading and
 instantiating the FMUs, initialization, the steps; the engines: loading the archive to the
 last step), the whole process's wall time, and the ratio of the run's wall time to our
-Jacobi run's. Times are the best of ``--repeat`` runs.
+Jacobi run's. Times are the best of ``--repeat`` rounds, each round one run of every
+configuration in turn (the host's speed changes between runs on a shared machine: taking turns
+lets it fall on all of them alike).
 
 Then the per-step budget: each configuration runs once more over ``--short`` seconds, and the
 difference of the two CPU times (the process's, all threads: on a shared machine wall time
@@ -116,22 +118,33 @@ def configurations(archive: Path, stop_time: float,
     return rows
 
 
-def timed_run(command: list[str], out: Path, repeat: int) -> Timed:
-    """Run ``command --out out`` ``repeat`` times; the results and the best times."""
-    best_run = best_process = best_cpu = float("inf")
+def timed_run(command: list[str], out: Path) -> Timed:
+    """Run ``command --out out`` once: its results and times."""
+    started, cpu_started = time.perf_counter(), _children_cpu()
+    done = subprocess.run([*command, "--out", str(out)], cwd=REPO, capture_output=True,
+                          text=True, check=False)
+    process_s = time.perf_counter() - started
+    cpu_s = _children_cpu() - cpu_started
+    if done.returncode != 0:
+        raise SystemExit(f"{' '.join(command)} exited {done.returncode}: "
+                         f"{done.stderr.strip()[-500:]}")
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    return Timed(read_csv(out / "results.csv"), summary["wall_time_s"], process_s, cpu_s)
+
+
+def timed_rounds(commands: dict[str, list[str]], work: Path, repeat: int,
+                 suffix: str = "") -> dict[str, Timed]:
+    """``repeat`` rounds of one run of every command in turn (a change in the host's speed falls
+    on all alike); each command's results and its best times."""
+    best: dict[str, Timed] = {}
     for _ in range(repeat):
-        started, cpu_started = time.perf_counter(), _children_cpu()
-        done = subprocess.run([*command, "--out", str(out)], cwd=REPO, capture_output=True,
-                              text=True, check=False)
-        process_s = time.perf_counter() - started
-        best_cpu = min(best_cpu, _children_cpu() - cpu_started)
-        if done.returncode != 0:
-            raise SystemExit(f"{' '.join(command)} exited {done.returncode}: "
-                             f"{done.stderr.strip()[-500:]}")
-        summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
-        best_run = min(best_run, summary["wall_time_s"])
-        best_process = min(best_process, process_s)
-    return Timed(read_csv(out / "results.csv"), best_run, best_process, best_cpu)
+        for label, command in commands.items():
+            run = timed_run(command, work / f"{label}{suffix}")
+            kept = best.get(label)
+            best[label] = run if kept is None else Timed(
+                run.results, min(run.run_s, kept.run_s), min(run.process_s, kept.process_s),
+                min(run.cpu_s, kept.cpu_s))
+    return best
 
 
 def _children_cpu() -> float:
@@ -168,8 +181,8 @@ def main() -> None:
         else:
             print(f"skipped {e.title}: {reason}", file=sys.stderr)
     configured = configurations(archive, args.stop_time, tuple(engines))
-    runs = {label: timed_run(command, work / label, args.repeat)
-            for label, (command, _, _) in configured.items()}
+    runs = timed_rounds({label: command for label, (command, _, _) in configured.items()}, work,
+                        args.repeat)
     reference = runs["ours-jacobi"]
     print("| engine | scenario | horizon [s] | max abs diff vs our Jacobi | max abs diff vs our "
           "Jacobi, engine's clock | wall time [s] | process [s] | CPU [s] | ratio to our Jacobi "
@@ -196,8 +209,8 @@ def budget(archive: Path, args: argparse.Namespace, runs: dict[str, Timed], work
            engines: tuple[Engine, ...]) -> None:
     """Print the per-step budget table (module docstring) for the runs of ``engines``."""
     short = configurations(archive, args.short, engines)
-    short_runs = {label: timed_run(command, work / f"{label}-short", args.repeat)
-                  for label, (command, _, _) in short.items()}
+    short_runs = timed_rounds({label: command for label, (command, _, _) in short.items()}, work,
+                              args.repeat, "-short")
     done = subprocess.run([sys.executable, str(REPO / "benchmarks" / "bench_fmi.py"), "--json",
                            *FMI2_MODELS], cwd=REPO, capture_output=True, text=True, check=False)
     if done.returncode != 0:
