@@ -22,9 +22,10 @@ Then the per-step budget: each configuration runs once more over ``--short`` sec
 difference of the two CPU times (the process's, all threads: on a shared machine wall time
 measures the other work as much as the run) over the difference of the step counts is its cost
 per step without the start-up. Beside it, what the four FMUs cost (``bench_fmi.py --json``, each
-stepped directly and through fmpy's ctypes calls): FMU compute (the direct steps, the same for
+stepped directly and through the master's calls): FMU compute (the direct steps, the same for
 every engine), FMI calls (what pythonfmu and the calls add: ours), and the rest, the master's
-own loop (for libcosim and Ecos their FMI calls and loop together). The load average
+own loop (for libcosim and Ecos their FMI calls and loop together) and, for every engine alike,
+the components' slower running in a flight than alone in a tight loop. The load average
 (``os.getloadavg``) is printed before and after.
 
 ``python benchmarks/bench_engines.py [--scenario fault] [--stop-time 30] [--short 5] [--repeat 1]``

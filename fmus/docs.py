@@ -89,7 +89,8 @@ host-specific instructions; about 20 s of CPU for both FMUs, 50 to 80 s at load 
 version is part of the GUID, so a new compiler rebuilds them.
 
 - **No C compiler** (or `CC=none`): the build says so on one line and the FMUs carry no library;
-  their slaves evaluate the same expressions with CasADi, about three times slower per flight.
+  their slaves evaluate the same expressions with CasADi, their stepping loop 2.0-2.4 times
+  slower (`bench_cosim.py`, quiet).
 - **When a slave uses the library**: the FMU carries it, it was built for this platform
   (`linux-x86_64`, ...), the FMU's `aero_database.json` is the one it was built from (its SHA-256
   is in the manifest: a database swapped into the FMU after the build is evaluated, not the old
@@ -170,12 +171,15 @@ pythonfmu FMUs run their Python inside the host process, in the host's Python:
 
 ## Cost
 
-`python benchmarks/bench_fmi.py` steps each component directly and through fmpy's `FMU2Slave`
-(set inputs, doStep, get outputs, arrays prepared once). FMI adds 3 to 8 us per step and FMU
-(measured: HvVehicle about 50 us per step +7 us, HvController 19 +8, HvActuator 8 +6,
-HvReference 1 +3). Most of it is pythonfmu's own C++ path, about 1.3 us for an empty
-`fmi2DoStep` and 1.7 us for an `fmi2GetReal` of one value: so the cheap components cannot stay
-within +25 % through pythonfmu, while the vehicle, which dominates the loop's cost, does.
+`python benchmarks/bench_fmi.py` steps each component directly and through the master's own
+calls (`orchestration.fmi`: set inputs, doStep, get outputs, the typed ctypes functions called
+directly on arrays prepared once). Quiet, CPU time: FMI adds 8 us per step to HvActuator
+(13 us direct), 11 to HvVehicle (24), 5 to HvReference (2) and 12 to HvController (15);
+twice that when the shared host is slow (docs/scenarios.md, "Speed"). Most of it is the
+per-call path: a ctypes call costs 0.8 us, and pythonfmu 0.7's C++ layer about 1.4 us more
+(it builds Python lists of the value references and values, calls the slave's method by name
+and clears its log buffer), so the three calls of a step cost 6-7 us before any slave code runs;
+the slaves' own glue adds about 1 us.
 
 ## Variables
 """
