@@ -188,9 +188,9 @@ def write_tables(prepared: _Prepared) -> None:
     histories_table(prepared.folder, table).to_parquet(prepared.folder / HISTORIES, index=False)
 
 
-def _counts(folder: Path, runs: int) -> tuple[int, int]:
-    """Flights of the plan's runs recorded in the journal, and those not completed."""
-    rows = [row for key, row in read_journal(folder).items() if key[0] < runs]
+def _counts(journal: dict[tuple[int, str], dict], runs: int) -> tuple[int, int]:
+    """Flights of the plan's runs among the journal's rows, and those not completed."""
+    rows = [row for key, row in journal.items() if key[0] < runs]
     return len(rows), sum(row.get("status") != "completed" for row in rows)
 
 
@@ -201,7 +201,7 @@ def _campaign(args: argparse.Namespace, prepared: _Prepared, application: Applic
     flights = [f for f in prepared.plan.flights(prepared.variants)
                if (f.run, f.variant) not in recorded]
     total = prepared.plan.runs * len(prepared.variants)
-    done, failed = _counts(folder, prepared.plan.runs)
+    done, failed = _counts(recorded, prepared.plan.runs)
     settings = FlightSettings(application.history, args.history_step, args.timeout)
     status = EXIT_OK
     if args.report_only:
@@ -220,7 +220,7 @@ def _campaign(args: argparse.Namespace, prepared: _Prepared, application: Applic
                                        progress, done, failed)
         except KeyboardInterrupt:
             status = EXIT_INTERRUPTED
-            done, failed = _counts(folder, prepared.plan.runs)
+            done, failed = _counts(read_journal(folder), prepared.plan.runs)
         finally:
             journal.close()
             if progress is not None:
