@@ -8,7 +8,8 @@ each FMU, the same component with the same inputs is stepped N times
 - through FMI: ``fmi2SetReal`` of the inputs, ``fmi2DoStep``, ``fmi2GetReal`` of all outputs,
   through the master's own adapter (:mod:`orchestration.fmi`: the typed ctypes functions called
   directly with the status checked, value-reference and value arrays prepared once: exactly
-  the master's calls per step, less its gathering of inputs); FMI 3.0: ``fmi3SetFloat64``,
+  the master's calls per step, the inputs copied from an array as the master copies them from
+  its value store); FMI 3.0: ``fmi3SetFloat64``,
   ``fmi3DoStep``, ``fmi3GetFloat64`` likewise.
 
 The two are timed alternately, in CPU time of the calling thread (``time.thread_time``: the
@@ -130,10 +131,11 @@ class FmiRun:
         set_in = slave.writer("Real", self.inputs, values_in) if self.inputs else None
         get_out = slave.reader("Real", self.outputs, values_out)
         do_step = slave.stepper()
+        rows = np.array(inputs, dtype=float).reshape(len(inputs), len(self.inputs))
         start = time.thread_time()
-        for k, u in enumerate(inputs):
+        for k, u in enumerate(rows):
             if set_in is not None:
-                values_in[:] = u
+                values_in[:] = u  # an array copy, as the master's from its value store
                 set_in()
             do_step(k * DT, DT)
             get_out()

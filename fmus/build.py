@@ -42,7 +42,7 @@ import pythonfmu3
 from lxml import etree
 
 from fmus import model_description, model_description_fmi3
-from fmus.compiled import compiled_members, compiler_stamp
+from fmus.compiled import compiled_members, compiler_stamp, has_signal_binary, signal_binaries
 from fmus.models import all_sources
 from fmus.staging import ROOT, RUNTIMES, FmuSource, resources
 from hvfmu.compiled.library import CompileError, find_compiler
@@ -91,13 +91,14 @@ def _binaries(source: FmuSource) -> dict[str, bytes]:
 def _inputs(source: FmuSource, compiler: str) -> tuple[dict[str, bytes], str]:
     """Every member but modelDescription.xml and the compiled functions, and the GUID: a hash
     of the members, the build's own code, the tool versions, the project version and, for an
-    FMU with compiled functions, the ``compiler`` stamp (:func:`fmus.compiled.compiler_stamp`)."""
+    FMU with compiled functions or the signal binary, the ``compiler`` stamp
+    (:func:`fmus.compiled.compiler_stamp`)."""
     members = {f"resources/{name}": data for name, data in resources(source).items()}
     members.update(_binaries(source))
     digest = hashlib.sha256()
     stamp = [source.model_identifier, project_version(), _TOOLS[source.fmi_version][1],
              ".".join(map(str, etree.LXML_VERSION))]  # fmt: skip
-    if source.compiled is not None:
+    if source.compiled is not None or has_signal_binary(source):
         stamp.append(compiler)
     for name in _BUILD_CODE[source.fmi_version]:
         stamp.append(hashlib.sha256((Path(__file__).parent / name).read_bytes()).hexdigest())
@@ -201,9 +202,16 @@ def build(
                     stale[name][1].update(future.result())
                 except CompileError as exc:
                     raise BuildError(f"{name}: {exc}") from None
+        for name, (source, members, _) in stale.items():
+            if has_signal_binary(source):
+                try:
+                    members.update(signal_binaries(source, _binaries(source), compiler))
+                except CompileError as exc:
+                    raise BuildError(f"{name}: {exc}") from None
     elif uncompiled:
         log(f"fmus.build: no C compiler found (cc, gcc, clang or $CC): {', '.join(uncompiled)} "
-            "evaluate their functions with CasADi, without compiling them")
+            "evaluate their functions with CasADi, without compiling them, and no FMU serves its "
+            "signals in C")
     with tempfile.TemporaryDirectory(prefix="fmus_build_") as scratch:
         staged = {}
         for name, (source, members, _) in stale.items():

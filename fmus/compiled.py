@@ -7,20 +7,33 @@ of those functions built from the aerodynamic database it carries
 database's SHA-256), which the slave checks before it loads the library
 (:mod:`fmus.runtime.compiled`). Without a C compiler the FMU carries neither and its slave
 evaluates the same functions with CasADi.
+
+Every FMI 2.0 FMU built for linux-x86_64 with a compiler also gets, as its binary, the library of
+``fmus/signals.c`` (:func:`signal_binaries`: the input and output Reals served in C after
+Initialization Mode, :mod:`fmus.runtime.signals`), pythonfmu's binary beside it.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import subprocess
+import tempfile
+from functools import cache
 from pathlib import Path
 
+from fmus.c_host.launch import fmi2_headers
 from fmus.runtime.resources import AERO_DATABASE, COMPILED_LIBRARY, COMPILED_MANIFEST
+from fmus.runtime.signals import PLATFORM
 from fmus.staging import FmuSource
 from hvfmu.aero.database import AeroDatabase
 from hvfmu.compiled import library
 
 _BSPLINE = Path(library.__file__).resolve().parent / "bspline.c"
+_SIGNALS = Path(__file__).resolve().parent / "signals.c"
+_SIGNALS_FLAGS = ("-std=gnu99", "-O2", "-fPIC", "-shared", "-fvisibility=hidden")
+SIGNALS_PLATFORM = "linux-x86_64"
+"""The platform whose FMI 2.0 FMUs get the signal binary (pythonfmu's ``linux64`` binary)."""
 
 
 def compiler_stamp(compiler: list[str] | None) -> str:
@@ -29,7 +42,39 @@ def compiler_stamp(compiler: list[str] | None) -> str:
     if compiler is None:
         return "compiled: no C compiler"
     routine = hashlib.sha256(_BSPLINE.read_bytes()).hexdigest()
-    return f"compiled: {library.compiler_identity(compiler)} | bspline.c {routine}"
+    signals = hashlib.sha256(_SIGNALS.read_bytes()).hexdigest()
+    return (f"compiled: {library.compiler_identity(compiler)} | bspline.c {routine} | "
+            f"signals.c {signals} {' '.join(_SIGNALS_FLAGS)}")
+
+
+def has_signal_binary(source: FmuSource) -> bool:
+    """Whether a build with a compiler gives the FMU the signal binary (FMI 2.0, this platform)."""
+    return source.fmi_version == "2.0" and library.platform_tag() == SIGNALS_PLATFORM
+
+
+@cache
+def _signal_library(compiler: tuple[str, ...]) -> bytes:
+    with tempfile.TemporaryDirectory(prefix="hvfmu_signals_") as scratch:
+        (Path(scratch) / _SIGNALS.name).write_bytes(_SIGNALS.read_bytes())  # a fixed file name
+        done = subprocess.run([*compiler, *_SIGNALS_FLAGS, f"-I{fmi2_headers()}", _SIGNALS.name,
+                               "-o", "signals.so", "-ldl", "-lpthread"],
+                              cwd=scratch, capture_output=True, text=True, check=False)
+        if done.returncode != 0:
+            raise library.CompileError(f"{' '.join(compiler)} failed on {_SIGNALS.name}: "
+                                       f"{done.stderr.strip()[:2000]}")
+        return (Path(scratch) / "signals.so").read_bytes()
+
+
+def signal_binaries(source: FmuSource, binaries: dict[str, bytes],
+                    compiler: list[str]) -> dict[str, bytes]:
+    """``binaries`` (the FMU's members ``binaries/...``) with the signal library as the FMU's
+    binary for this platform and pythonfmu's renamed beside it (``<id>.pythonfmu.so``, the name
+    ``fmus/signals.c`` loads)."""
+    own = f"binaries/{PLATFORM}/{source.model_identifier}.so"
+    members = dict(binaries)
+    members[f"binaries/{PLATFORM}/{source.model_identifier}.pythonfmu.so"] = members[own]
+    members[own] = _signal_library(tuple(compiler))
+    return members
 
 
 def compiled_members(source: FmuSource, compiler: list[str]) -> dict[str, bytes]:

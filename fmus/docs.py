@@ -102,6 +102,27 @@ version is part of the GUID, so a new compiler rebuilds them.
 - HvVehicle with `substeps` other than 1 evaluates its step and rate with CasADi (the library
   holds the one-sub-step function).
 
+### Signals served in C
+
+With a C compiler on linux-x86_64, every FMI 2.0 FMU's binary `binaries/linux64/<id>.so` is the
+small library of `fmus/signals.c`, and pythonfmu's binary sits beside it as `<id>.pythonfmu.so`,
+loaded privately by it. Every FMI function is pythonfmu's, called through, except that once an
+instance has left Initialization Mode, `fmi2SetReal` of inputs and `fmi2GetReal` of inputs and
+outputs are served from a buffer the slave shares (a numpy view over it,
+`fmus/runtime/signals.py`): no Python runs in them. The slave reads its inputs from the buffer in
+`fmi2DoStep` and writes its outputs to it; it copies both into it when it leaves Initialization
+Mode, so start values, parameters and outputs in Initialization Mode keep their behaviour (all
+through pythonfmu). A call that mixes served and other value references (parameters, an unknown
+reference) is split: the others go to pythonfmu in one call, which logs its errors as before.
+`fmi2Reset` constructs a new slave, which claims a new buffer.
+
+- **No C compiler, another platform, or `HVFMU_COMPILED=0`** (read when an instance is
+  created): the slave claims no buffer and the library passes every call through; without a
+  compiler the FMU's binary is pythonfmu's own.
+- **Same results**: the values are the slave's either way; the FMU tests compare each FMU with
+  its plain component bit for bit through this library, and `tests/fmus/test_signals.py` checks
+  what it decides itself (served and forwarded calls, refusals, reset, pass-through).
+
 ## How to add an FMU
 
 1. A folder `fmus/<model>/` with an empty-but-for-a-docstring `__init__.py`, a `README.md`,
@@ -128,10 +149,11 @@ pythonfmu FMUs run their Python inside the host process, in the host's Python:
   itself is embedded in each FMU.
 - **A Python host** (fmpy, this project's master, any tool scripted in Python): nothing else.
 - **A host without Python** (a C/C++ master, OMSimulator, libcosim, a Modelica tool): the
-  binary (`binaries/linux64/<ModelIdentifier>.so`) does not link libpython; the process must
-  have it loaded: preload it (Linux: `LD_PRELOAD=/path/to/libpython3.11.so.1.0`; Windows: the
-  folder of `python311.dll` on `PATH`) and make the packages importable (`PYTHONHOME` /
-  `PYTHONPATH` pointing at the environment, e.g. the project's virtualenv).
+  binary (`binaries/linux64/<ModelIdentifier>.so`, and pythonfmu's
+  `<ModelIdentifier>.pythonfmu.so` it loads) does not link libpython; the process must have it
+  loaded: preload it (Linux: `LD_PRELOAD=/path/to/libpython3.11.so.1.0`; Windows: the folder of
+  `python311.dll` on `PATH`) and make the packages importable (`PYTHONHOME` / `PYTHONPATH`
+  pointing at the environment, e.g. the project's virtualenv).
 - **Simulink (FMU Import block)**: run FMUs out of process. In process, MATLAB and the embedded
   Python interpreter share one address space and MATLAB crashes on the second run (PythonFMU
   issue #222). Set the model parameter

@@ -2,12 +2,13 @@
 
 The master speaks to :class:`SlaveAdapter`; :func:`open_slave` picks the implementation from
 the model description's ``fmiVersion``: :class:`Fmi2Adapter` over ``FMU2Slave``,
-:class:`Fmi3Adapter` over ``FMU3Slave``. The hot path (set inputs, doStep, get outputs) goes
-through fmpy's typed ctypes functions ``fmi2SetReal``/``fmi2GetReal``/``fmi2DoStep``, called
-directly with the status checked as fmpy checks it (FMI 3.0: fmpy's ``fmi3SetFloat64``/
-``fmi3GetFloat64``/``fmi3DoStep``) with value-reference and value arrays
-prepared once (:meth:`SlaveAdapter.reader`, :meth:`SlaveAdapter.writer`): the values live in
-numpy arrays that the ctypes buffers share, so a cycle builds no list, dict or string.
+:class:`Fmi3Adapter` over ``FMU3Slave``. The hot path (set inputs, doStep, get outputs) calls
+the FMU's C functions ``fmi2SetReal``/``fmi2GetReal``/``fmi2DoStep`` directly, with the status
+checked as fmpy checks it (FMI 3.0: fmpy's ``fmi3SetFloat64``/``fmi3GetFloat64``/``fmi3DoStep``),
+with value-reference and value arrays prepared once (:meth:`SlaveAdapter.reader`,
+:meth:`SlaveAdapter.writer`): the values live in numpy arrays that the ctypes buffers share, so
+a cycle builds no list, dict or string. FMI 2.0's three are called as bare function pointers
+with every argument a prepared ctypes object (:func:`_bare`): ctypes then converts nothing.
 
 The master's value types are FMI 2.0's (Real, Integer, Boolean, String); an FMI 3.0 FMU's
 Float64 and Int32 variables are bound as Real and Integer (:data:`FMI3_AS_FMI2`), its Boolean
@@ -35,6 +36,7 @@ from fmpy import calloc, free, platform, platform_tuple, sharedLibraryExtension
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (
     FMU2Slave,
+    fmi2Boolean,
     fmi2CallbackAllocateMemoryTYPE,
     fmi2CallbackFreeMemoryTYPE,
     fmi2CallbackFunctions,
@@ -187,18 +189,28 @@ _WARNING = 1
 """The highest status a call may return without failing (fmi2Warning, fmi3Warning)."""
 
 
-def _checked(fmu: FMU2Slave, name: str, *arguments: object) -> Callable[[], None]:
-    """A no-argument call of the FMU's C function ``name`` with ``arguments``, raising fmpy's
-    ``FMICallException`` on a status above warning, as fmpy's own method does: the same ctypes
-    function (fmpy set its argument types), without fmpy's two Python frames per call."""
-    function = getattr(fmu.dll, name)
+def _bare(fmu: FMU2Slave, name: str) -> Callable[..., int]:
+    """The FMU's C function ``name`` (returning an ``int`` status) without argument types.
 
-    def call() -> None:
-        status = function(*arguments)
+    Called with ctypes objects only (the component as ``c_void_p``, sizes as ``c_size_t``,
+    arrays, ``c_double``), ctypes passes them as they are; fmpy's typed function converts each
+    argument on every call (0.9 us a call against 0.3 us, measured on a libm function)."""
+    address = ctypes.cast(getattr(fmu.dll, name), ctypes.c_void_p).value
+    return ctypes.CFUNCTYPE(ctypes.c_int)(address)
+
+
+def _checked(fmu: FMU2Slave, name: str, *arguments: object) -> Callable[[], None]:
+    """A no-argument call of the FMU's C function ``name`` with ``arguments`` (ctypes
+    objects), raising fmpy's ``FMICallException`` on a status above warning, as fmpy's own
+    method does, without fmpy's two Python frames per call."""
+    call = functools.partial(_bare(fmu, name), *arguments)
+
+    def checked() -> None:
+        status = call()
         if status > _WARNING:
             raise FMICallException(function=name, status=status)
 
-    return call
+    return checked
 
 
 _LOG_ROUTES: weakref.WeakValueDictionary[bytes, _Instance] = weakref.WeakValueDictionary()
@@ -264,22 +276,24 @@ class Fmi2Adapter(_Instance):
                buffer: np.ndarray) -> Callable[[], object]:
         """A no-argument call that fills ``buffer`` (shared, not copied) from the FMU."""
         vrs, count, values = self._prepared(value_type, references, buffer)
-        return _checked(self._fmu, f"fmi2Get{value_type}", self._fmu.component, vrs, count,
-                        values)
+        return _checked(self._fmu, f"fmi2Get{value_type}", ctypes.c_void_p(self._fmu.component),
+                        vrs, ctypes.c_size_t(count), values)
 
     def writer(self, value_type: str, references: Sequence[int],
                buffer: np.ndarray) -> Callable[[], object]:
         """A no-argument call that sends ``buffer``'s current contents to the FMU."""
         vrs, count, values = self._prepared(value_type, references, buffer)
-        return _checked(self._fmu, f"fmi2Set{value_type}", self._fmu.component, vrs, count,
-                        values)
+        return _checked(self._fmu, f"fmi2Set{value_type}", ctypes.c_void_p(self._fmu.component),
+                        vrs, ctypes.c_size_t(count), values)
 
     def stepper(self) -> Callable[[float, float], object]:
         """``step(current_time, step_size)``: fmi2DoStep with noSetFMUStatePriorToCurrentPoint."""
-        function, component = self._fmu.dll.fmi2DoStep, self._fmu.component
+        function, component = _bare(self._fmu, "fmi2DoStep"), ctypes.c_void_p(self._fmu.component)
+        time, size, no_prior = ctypes.c_double(), ctypes.c_double(), fmi2Boolean(1)
 
         def step(current_time: float, step_size: float) -> None:
-            status = function(component, current_time, step_size, 1)
+            time.value, size.value = current_time, step_size
+            status = function(component, time, size, no_prior)
             if status > _WARNING:
                 raise FMICallException(function="fmi2DoStep", status=status)
 

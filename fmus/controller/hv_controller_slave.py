@@ -11,6 +11,7 @@ the outputs are 0.
 
 from __future__ import annotations
 
+import numpy as np
 from pythonfmu import Fmi2Slave
 
 from fmus.controller.variables import TABLE
@@ -57,10 +58,10 @@ class HvController(DelegatingSlave, Fmi2Slave):
         self.controller = AttitudeController(params, database, compiled_functions(self.resources))
         return self.controller.outputs.tolist()
 
-    def _advance(self, time: float, dt: float, inputs: list[float]) -> list[float]:
+    def _advance(self, time: float, dt: float, inputs: list[float]) -> np.ndarray:
         if not self._step_warned and abs(dt - self.controller.params.dt) > 1e-9 * dt:
             self._step_warned = True
             self.io.warning(f"communication step {dt:.9g} s differs from the sample time dt = "
                             f"{self.controller.params.dt:.9g} s the law and filter assume")
         self.controller.step(inputs[:_MEASUREMENTS], inputs[_MEASUREMENTS:])
-        return self.controller.outputs.tolist()
+        return self.controller.outputs  # copied by self.io

@@ -28,6 +28,7 @@ from pythonfmu import (
 )
 from pythonfmu.enums import Fmi2Status
 
+from fmus.runtime import signals
 from fmus.runtime.slave_io import SlaveIO
 from fmus.runtime.variables import Variable, VariableTable
 
@@ -47,6 +48,9 @@ class ComponentIO(SlaveIO):
 
     def __init__(self, slave: Fmi2Slave, table: VariableTable) -> None:
         super().__init__(slave, table)
+        self.share(signals.claim(slave.resources, table.model_identifier,
+                                 range(self._inputs.start, self._inputs.stop),
+                                 range(self._outputs.start, self._outputs.stop)))
         for reference, variable in enumerate(table.variables):
             slave.register_variable(self._pythonfmu_variable(reference, variable))
         slave.get_real, slave.set_real = self.get_reals, self.set_reals

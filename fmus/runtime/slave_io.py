@@ -25,6 +25,12 @@ Mode, where a master may read it (OMSimulator does). A parameter set to another 
 Initialization Mode marks the build stale; the next get, or ``exitInitializationMode``, rebuilds
 it from the parameters then set. Inputs do not enter the initial outputs (modelDescription.xml's
 InitialUnknowns depend on the parameters only): an input set then changes no output.
+
+Shared signals: a subclass may hand :meth:`SlaveIO.share` the buffer its FMU's binary serves
+the input and output Reals from after Initialization Mode (:mod:`fmus.runtime.signals`). The
+values are then copied into it at ``exitInitializationMode``, and from there on the inputs are
+read from it and the outputs written to it; the binary answers those get and set calls itself,
+so the values list no longer holds them.
 """
 
 from __future__ import annotations
@@ -34,6 +40,9 @@ import traceback
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, ClassVar
 
+import numpy as np
+from numpy.typing import NDArray
+
 from fmus.runtime.variables import Value, VariableTable
 from hvfmu.parameters import ParameterError
 
@@ -42,8 +51,9 @@ _CAST = {"Real": float, "Integer": int, "Boolean": bool, "String": str}
 Create = Callable[[dict[str, Value]], Sequence[float]]
 """Builds the component from the parameter values; returns the initial outputs."""
 
-Advance = Callable[[float, float, list[float]], Sequence[float]]
-"""Steps the component from ``time`` by ``dt`` [s] with the inputs; returns the outputs."""
+Advance = Callable[[float, float, list[float]], Sequence[float] | NDArray[np.float64]]
+"""Steps the component from ``time`` by ``dt`` [s] with the inputs; returns the outputs (an
+array is copied at once: it may be the component's own)."""
 
 
 def describe(exc: BaseException) -> str:
@@ -90,6 +100,19 @@ class SlaveIO:
         """The slave's build function, from ``enterInitializationMode`` on."""
         self._stale = False
         """A parameter changed in Initialization Mode since the last build."""
+        self._shared_inputs: NDArray[np.float64] | None = None
+        self._shared_outputs: NDArray[np.float64] | None = None
+        self._direct = False
+        """Initialized with a shared buffer: inputs and outputs live in it."""
+
+    def share(self, buffer: NDArray[np.float64] | None) -> bool:
+        """Use ``buffer`` (the inputs, then the outputs: every signal is a Real) for the signals
+        after initialization; False (nothing shared) when it is None."""
+        if buffer is None:
+            return False
+        count = self._inputs.stop - self._inputs.start
+        self._shared_inputs, self._shared_outputs = buffer[:count], buffer[count:]
+        return True
 
     # ----------------------------------------------------------------------------------------
     # Values
@@ -173,7 +196,11 @@ class SlaveIO:
     def _publish(self, outputs: Sequence[float]) -> None:
         if len(outputs) != self._output_count:
             raise ValueError(f"{len(outputs)} outputs computed, {self._output_count} declared")
-        self.values[self._outputs] = outputs
+        if self._direct:
+            self._shared_outputs[:] = outputs
+        else:
+            self.values[self._outputs] = (
+                outputs.tolist() if isinstance(outputs, np.ndarray) else outputs)
 
     # ----------------------------------------------------------------------------------------
     # Guarded calls
@@ -192,6 +219,8 @@ class SlaveIO:
     def _fail(self, message: str) -> None:
         self.failure = message
         self.values[self._outputs] = [math.nan] * self._output_count
+        if self._direct:
+            self._shared_outputs[:] = math.nan
         self.error(message)
 
     def enter_initialization(self, create: Create) -> None:
@@ -208,6 +237,10 @@ class SlaveIO:
             self._create = create
             self._build()
         self.initialized = True
+        if self._shared_inputs is not None:
+            self._shared_inputs[:] = self.values[self._inputs]
+            self._shared_outputs[:] = self.values[self._outputs]
+            self._direct = True
 
     def _build(self) -> None:
         """Build the component from the parameters and publish its outputs; a rejection is
@@ -235,8 +268,9 @@ class SlaveIO:
         if not self.initialized:
             self._fail("doStep called before exitInitializationMode")
             return False
+        inputs = self._shared_inputs.tolist() if self._direct else self.values[self._inputs]
         try:
-            self._publish(advance(time, dt, self.values[self._inputs]))
+            self._publish(advance(time, dt, inputs))
         except Exception as exc:  # any failure, reported through the FMU logger: never raise
             self._fail(f"doStep from t = {time:.9g} s by {dt:.9g} s failed: {describe(exc)}")
             return False

@@ -7,6 +7,7 @@ them (:mod:`fmus.runtime.compiled`), else CasADi's evaluation of the same expres
 
 from __future__ import annotations
 
+import numpy as np
 from pythonfmu import Fmi2Slave
 
 from fmus.runtime.aero import aero_database
@@ -36,6 +37,6 @@ class HvVehicle(DelegatingSlave, Fmi2Slave):
                                compiled_functions(self.resources))
         return self.vehicle.outputs.tolist()
 
-    def _advance(self, time: float, dt: float, fins: list[float]) -> list[float]:
+    def _advance(self, time: float, dt: float, fins: list[float]) -> np.ndarray:
         self.vehicle.step(time, dt, fins)
-        return self.vehicle.outputs.tolist()
+        return self.vehicle.outputs  # copied by self.io

@@ -81,14 +81,27 @@ def test_value_references_set_the_same_variables_as_names(host, fmu_dir, tmp_pat
     assert np.any(read_csv(by_name)[1][:, 1:] != 0.0)  # the commands moved the fins
 
 
-def test_without_the_preload_dlopen_fails_in_one_line(host, fmu_dir):
+def test_without_the_preload_the_fmu_cannot_load_pythonfmus_binary(host, fmu_dir):
+    """The FMU's binary loads (the signal library links no Python); pythonfmu's beside it does
+    not, and instantiation fails with the missing Python symbol logged. Without the signal
+    library (no compiler at build time) the host's dlopen of pythonfmu's binary fails alike."""
     environment = {k: v for k, v in host_environment().items() if k != "LD_PRELOAD"}
     done = run_host(host, fmu_dir("HvActuator"), 0.01, DT, environment=environment)
     assert done.returncode == 1
+    binaries = fmu_dir("HvActuator") / "binaries" / "linux64"
     lines = done.stderr.splitlines()
-    assert len(lines) == 1, done.stderr
-    assert lines[0].startswith("fmi2_host: dlopen failed: ")
-    assert "HvActuator.so: undefined symbol: " in lines[0] and "Py" in lines[0].rsplit(":", 1)[1]
+    if (binaries / "HvActuator.pythonfmu.so").is_file():
+        assert len(lines) == 2, done.stderr
+        assert lines[0].startswith("[HvActuator] fmi2Error logError: fmi2Instantiate: cannot load "
+                                   f"{binaries / 'HvActuator.pythonfmu.so'}: undefined symbol: ")
+        assert "Py" in lines[0].rsplit(":", 1)[1]
+        assert lines[1] == (f"fmi2_host: fmi2Instantiate failed for {binaries / 'HvActuator.so'} "
+                            "(returned NULL)")
+    else:
+        assert len(lines) == 1, done.stderr
+        assert lines[0].startswith("fmi2_host: dlopen failed: ")
+        assert "HvActuator.so: undefined symbol: " in lines[0]
+        assert "Py" in lines[0].rsplit(":", 1)[1]
 
 
 def test_without_pythonpath_the_vehicle_misses_casadi(host, fmu_dir):
