@@ -4,15 +4,15 @@
  * beside it as <modelIdentifier>.pythonfmu.so, loaded privately (RTLD_LOCAL) on the first
  * fmi2Instantiate. Every FMI function is pythonfmu's, called through, except that once an instance
  * has left Initialization Mode its input and output Reals are read and written in a buffer here:
- * fmi2SetReal of inputs and fmi2GetReal of inputs and outputs run no Python. The slave shares the
- * buffer (a numpy view over it): it reads its inputs from it in doStep and writes its outputs to
- * it. In Instantiated and Initialization Mode every call goes to pythonfmu, so parameters, start
+ * fmi2SetReal of inputs and fmi2GetReal of inputs and outputs run no Python, and fmi2DoStep calls
+ * the slave's do_step itself (pythonfmu's C++ layer left out). The slave shares the buffer (a
+ * numpy view over it): it reads its inputs from it in doStep and writes its outputs to it. In Instantiated and Initialization Mode every call goes to pythonfmu, so parameters, start
  * values and initial outputs keep the slave's own behaviour, and the slave copies inputs and
  * outputs into the buffer when it leaves Initialization Mode.
  *
  * The slave claims the buffer while pythonfmu constructs it, inside fmi2Instantiate (or
  * fmi2Reset, which constructs a new slave): hvfmu_signals_claim names the input and output
- * ranges of value references and returns the buffer. A slave that does not claim one (a build
+ * ranges of value references and hands over its do_step and log queue, and returns the buffer. A slave that does not claim one (a build
  * switched off, HVFMU_COMPILED=0) leaves this library a plain pass-through.
  *
  * FMI types come from the Modelica Association's fmi2FunctionTypes.h (2-clause BSD), included
@@ -48,11 +48,43 @@ static struct { INNER_FUNCTIONS(DECLARE) } inner;
 static pthread_once_t loaded = PTHREAD_ONCE_INIT;
 static char load_error[2 * 4096 + 256]; /* why pythonfmu's binary is not usable, or empty */
 
+/* The few Python C API functions fmi2DoStep calls, found in the process when a slave claims a
+ * buffer (Python is running then; pythonfmu's binary resolves the same symbols there). */
+typedef struct _object PyObject;
+static struct {
+    int (*GILState_Ensure)(void);
+    void (*GILState_Release)(int);
+    PyObject *(*Float_FromDouble)(double);
+    PyObject *(*Vectorcall)(PyObject *, PyObject *const *, size_t, PyObject *);
+    int (*Object_IsTrue)(PyObject *);
+    void (*DecRef)(PyObject *);
+    long (*List_Size)(PyObject *);
+    void (*Err_Print)(void);
+} py;
+static pthread_once_t python_found = PTHREAD_ONCE_INIT;
+static int python_ok;
+
+static void find_python(void) {
+#define FIND(field, symbol)                                                                    \
+    *(void **)&py.field = dlsym(RTLD_DEFAULT, #symbol);                                        \
+    if (!py.field) return;
+    FIND(GILState_Ensure, PyGILState_Ensure) FIND(GILState_Release, PyGILState_Release)
+    FIND(Float_FromDouble, PyFloat_FromDouble) FIND(Vectorcall, PyObject_Vectorcall)
+    FIND(Object_IsTrue, PyObject_IsTrue) FIND(DecRef, Py_DecRef) FIND(List_Size, PyList_Size)
+    FIND(Err_Print, PyErr_Print)
+#undef FIND
+    python_ok = 1;
+}
+
 typedef struct {
     fmi2Component inner;
     fmi2Real *buffer;        /* inputs, then outputs; NULL until claimed */
     unsigned input_start, input_stop, output_start, output_stop;
     int direct;              /* claimed and out of Initialization Mode: Reals served here */
+    PyObject *step;          /* the slave's do_step and log queue (the slave keeps them alive) */
+    PyObject *log_queue;
+    fmi2Real last_time;      /* fmi2LastSuccessfulTime and fmi2Terminated of steps taken here */
+    fmi2Boolean terminated;
 } Instance;
 
 static __thread Instance *constructing; /* the instance whose slave pythonfmu constructs */
@@ -87,9 +119,13 @@ static void load_inner(void) {
 }
 
 EXPORT fmi2Real *hvfmu_signals_claim(unsigned input_start, unsigned input_stop,
-                                     unsigned output_start, unsigned output_stop) {
+                                     unsigned output_start, unsigned output_stop,
+                                     PyObject *step, PyObject *log_queue) {
     Instance *instance = constructing;
     if (!instance || input_stop < input_start || output_stop < output_start) return NULL;
+    pthread_once(&python_found, find_python);
+    instance->step = python_ok && step && log_queue ? step : NULL;
+    instance->log_queue = instance->step ? log_queue : NULL;
     size_t count = (input_stop - input_start) + (output_stop - output_start);
     fmi2Real *buffer = calloc(count ? count : 1, sizeof *buffer);
     if (!buffer) return NULL;
@@ -164,6 +200,7 @@ EXPORT fmi2Status fmi2Reset(fmi2Component c) {
     fmi2Real *previous = instance->buffer; /* the old slave's, until pythonfmu releases it */
     instance->buffer = NULL;
     instance->direct = 0;
+    instance->step = instance->log_queue = NULL;
     constructing = instance; /* pythonfmu constructs a new slave, which may claim anew */
     fmi2Status status = inner.Reset(instance->inner);
     constructing = NULL;
@@ -244,9 +281,52 @@ EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
     return inner.EnterInitializationMode(INNER(c));
 }
 EXPORT fmi2Status fmi2Terminate(fmi2Component c) { return inner.Terminate(INNER(c)); }
+/* Out of Initialization Mode, the slave's do_step is called here, as pythonfmu calls it (the
+ * GIL taken, the two times as floats, true means fmi2OK and false fmi2Discard); pythonfmu then
+ * hands the slave's log messages to the host, which a get of no value makes it do here. */
 EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real time, fmi2Real step,
                              fmi2Boolean discard_previous) {
-    return inner.DoStep(INNER(c), time, step, discard_previous);
+    Instance *instance = c;
+    if (!instance->direct || !instance->step)
+        return inner.DoStep(instance->inner, time, step, discard_previous);
+    int gil = py.GILState_Ensure();
+    PyObject *arguments[2] = {py.Float_FromDouble(time), py.Float_FromDouble(step)};
+    PyObject *result = arguments[0] && arguments[1]
+                           ? py.Vectorcall(instance->step, arguments, 2, NULL) : NULL;
+    int ok = result ? py.Object_IsTrue(result) : -1;
+    for (int k = 0; k < 2; k++)
+        if (arguments[k]) py.DecRef(arguments[k]);
+    if (result) py.DecRef(result);
+    if (ok < 0) py.Err_Print(); /* the slaves catch every Exception: only a BaseException */
+    long pending = py.List_Size(instance->log_queue);
+    py.GILState_Release(gil);
+    if (pending > 0) inner.GetReal(instance->inner, NULL, 0, NULL);
+    if (ok == 1) {
+        instance->last_time = time + step;
+        return fmi2OK;
+    }
+    instance->last_time = time;
+    instance->terminated = fmi2True;
+    return ok == 0 ? fmi2Discard : fmi2Error;
+}
+
+EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
+    Instance *instance = c;
+    if (instance->step && s == fmi2LastSuccessfulTime) {
+        *value = instance->last_time;
+        return fmi2OK;
+    }
+    return inner.GetRealStatus(instance->inner, s, value);
+}
+
+EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s,
+                                       fmi2Boolean *value) {
+    Instance *instance = c;
+    if (instance->step && s == fmi2Terminated) {
+        *value = instance->terminated;
+        return fmi2OK;
+    }
+    return inner.GetBooleanStatus(instance->inner, s, value);
 }
 EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { return inner.CancelStep(INNER(c)); }
 
@@ -267,9 +347,7 @@ PASS_VALUES(SetString, const fmi2String)
         return inner.name(INNER(c), s, value);                                                 \
     }
 PASS_STATUS(GetStatus, fmi2Status)
-PASS_STATUS(GetRealStatus, fmi2Real)
 PASS_STATUS(GetIntegerStatus, fmi2Integer)
-PASS_STATUS(GetBooleanStatus, fmi2Boolean)
 PASS_STATUS(GetStringStatus, fmi2String)
 
 EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state) {

@@ -209,7 +209,7 @@ class ActuatorBank:
             raise ValueError(f"commands needs {FIN_COUNT} values")
         if not dt > 0.0:
             raise ValueError("dt must be positive")
-        u = [float(c) for c in commands]
+        u = commands.tolist() if isinstance(commands, np.ndarray) else [float(c) for c in commands]
         onset = self.params.fault_time
         if self._fault_pending and time + dt - onset > ONSET_TOLERANCE * dt:
             # The faulty fin's step is split at the onset; the other fins take it whole.

@@ -8,6 +8,8 @@ and :class:`fmus.actuator.hv_actuator_fmi3_slave.HvActuatorFmi3` (pythonfmu3): e
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 from fmus.runtime.slave import DelegatingSlave
 from hvfmu.actuators import ActuatorBank, ActuatorParams
 
@@ -22,7 +24,7 @@ class ActuatorSteps(DelegatingSlave):
         self.bank = ActuatorBank(ActuatorParams(**parameters))
         return self._outputs()
 
-    def _advance(self, time: float, dt: float, commands: list[float]) -> list[float]:
+    def _advance(self, time: float, dt: float, commands: Sequence[float]) -> list[float]:
         self.bank.step(time, dt, commands)
         return self._outputs()
 

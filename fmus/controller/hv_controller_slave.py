@@ -11,6 +11,8 @@ the outputs are 0.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from pythonfmu import Fmi2Slave
 
@@ -58,7 +60,7 @@ class HvController(DelegatingSlave, Fmi2Slave):
         self.controller = AttitudeController(params, database, compiled_functions(self.resources))
         return self.controller.outputs.tolist()
 
-    def _advance(self, time: float, dt: float, inputs: list[float]) -> np.ndarray:
+    def _advance(self, time: float, dt: float, inputs: Sequence[float]) -> np.ndarray:
         if not self._step_warned and abs(dt - self.controller.params.dt) > 1e-9 * dt:
             self._step_warned = True
             self.io.warning(f"communication step {dt:.9g} s differs from the sample time dt = "

@@ -8,6 +8,7 @@ commands at t + dt from the inputs at t.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 from pythonfmu import Fmi2Slave
@@ -47,7 +48,7 @@ class HvGuidance(DelegatingSlave, Fmi2Slave):
         self.guidance = EntryGuidance(params, schedule)
         return self._outputs()
 
-    def _advance(self, time: float, dt: float, inputs: list[float]) -> list[float]:
+    def _advance(self, time: float, dt: float, inputs: Sequence[float]) -> list[float]:
         self.guidance.step(dt, inputs)
         return self._outputs()
 

@@ -6,6 +6,7 @@ commands at t + dt; after initialization, those at the experiment's start time.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 from pythonfmu import Fmi2Slave
@@ -46,5 +47,5 @@ class HvReference(DelegatingSlave, Fmi2Slave):
                                  "resources folder, or an absolute path)") from None
         return list(self.trajectory.evaluate(self.start_time))
 
-    def _advance(self, time: float, dt: float, _: list[float]) -> tuple[float, ...]:
+    def _advance(self, time: float, dt: float, _: Sequence[float]) -> tuple[float, ...]:
         return self.trajectory.evaluate(time + dt)

@@ -48,9 +48,11 @@ class ComponentIO(SlaveIO):
 
     def __init__(self, slave: Fmi2Slave, table: VariableTable) -> None:
         super().__init__(slave, table)
+        self._native_step = slave.do_step  # what the FMU's binary calls, kept alive here
         self.share(signals.claim(slave.resources, table.model_identifier,
                                  range(self._inputs.start, self._inputs.stop),
-                                 range(self._outputs.start, self._outputs.stop)))
+                                 range(self._outputs.start, self._outputs.stop),
+                                 self._native_step, slave._get_log_queue()))
         for reference, variable in enumerate(table.variables):
             slave.register_variable(self._pythonfmu_variable(reference, variable))
         slave.get_real, slave.set_real = self.get_reals, self.set_reals

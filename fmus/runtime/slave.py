@@ -7,7 +7,8 @@ A model's slave class mixes :class:`DelegatingSlave` in before its library's bas
   variable name) and return the initial outputs (called on entering Initialization Mode, and
   again if a parameter changes in it);
 - ``_advance(time, dt, inputs) -> outputs``: step it from ``time`` by ``dt`` [s] with the inputs
-  (value-reference order) and return the outputs.
+  (value-reference order: a list, or a numpy array when the FMU's binary serves the signals,
+  :mod:`fmus.runtime.signals`) and return the outputs (a sequence or an array).
 
 ``SlaveIO`` runs both so that no exception leaves the slave (see :mod:`fmus.runtime.slave_io`).
 """
@@ -39,5 +40,5 @@ class DelegatingSlave:
     def _create(self, parameters: dict[str, Value]) -> Sequence[float]:
         raise NotImplementedError
 
-    def _advance(self, time: float, dt: float, inputs: list[float]) -> Sequence[float]:
+    def _advance(self, time: float, dt: float, inputs: Sequence[float]) -> Sequence[float]:
         raise NotImplementedError

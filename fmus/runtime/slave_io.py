@@ -29,7 +29,8 @@ InitialUnknowns depend on the parameters only): an input set then changes no out
 Shared signals: a subclass may hand :meth:`SlaveIO.share` the buffer its FMU's binary serves
 the input and output Reals from after Initialization Mode (:mod:`fmus.runtime.signals`). The
 values are then copied into it at ``exitInitializationMode``, and from there on the inputs are
-read from it and the outputs written to it; the binary answers those get and set calls itself,
+read from it (the slave's ``_advance`` gets a copy as a numpy array, not a list) and the outputs
+written to it; the binary answers those get and set calls itself,
 so the values list no longer holds them.
 """
 
@@ -51,9 +52,11 @@ _CAST = {"Real": float, "Integer": int, "Boolean": bool, "String": str}
 Create = Callable[[dict[str, Value]], Sequence[float]]
 """Builds the component from the parameter values; returns the initial outputs."""
 
-Advance = Callable[[float, float, list[float]], Sequence[float] | NDArray[np.float64]]
-"""Steps the component from ``time`` by ``dt`` [s] with the inputs; returns the outputs (an
-array is copied at once: it may be the component's own)."""
+Advance = Callable[[float, float, list[float] | NDArray[np.float64]],
+                   Sequence[float] | NDArray[np.float64]]
+"""Steps the component from ``time`` by ``dt`` [s] with the inputs (a list, or with a shared
+buffer an array: the component's own copy either way); returns the outputs (an array is copied at
+once: it may be the component's own)."""
 
 
 def describe(exc: BaseException) -> str:
@@ -268,7 +271,7 @@ class SlaveIO:
         if not self.initialized:
             self._fail("doStep called before exitInitializationMode")
             return False
-        inputs = self._shared_inputs.tolist() if self._direct else self.values[self._inputs]
+        inputs = self._shared_inputs.copy() if self._direct else self.values[self._inputs]
         try:
             self._publish(advance(time, dt, inputs))
         except Exception as exc:  # any failure, reported through the FMU logger: never raise

@@ -7,6 +7,8 @@ them (:mod:`fmus.runtime.compiled`), else CasADi's evaluation of the same expres
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from pythonfmu import Fmi2Slave
 
@@ -37,6 +39,6 @@ class HvVehicle(DelegatingSlave, Fmi2Slave):
                                compiled_functions(self.resources))
         return self.vehicle.outputs.tolist()
 
-    def _advance(self, time: float, dt: float, fins: list[float]) -> np.ndarray:
+    def _advance(self, time: float, dt: float, fins: Sequence[float]) -> np.ndarray:
         self.vehicle.step(time, dt, fins)
         return self.vehicle.outputs  # copied by self.io

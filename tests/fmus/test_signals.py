@@ -17,6 +17,8 @@ from typing import ClassVar
 
 import numpy as np
 import pytest
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import fmi2Discard, fmi2False, fmi2LastSuccessfulTime, fmi2Terminated, fmi2True
 
 from fmus.actuator.variables import TABLE as ACTUATOR
 from fmus.compiled import SIGNALS_PLATFORM
@@ -48,7 +50,9 @@ def test_the_fmu_binary_is_the_signal_library_with_pythonfmus_beside_it(fmu_path
         own = archive.read(f"binaries/{signals.PLATFORM}/HvVehicle.so")
         inner = archive.read(f"binaries/{signals.PLATFORM}/HvVehicle.pythonfmu.so")
     assert signals.CLAIM.encode() in own and signals.CLAIM.encode() not in inner
-    assert b"PyGILState_Ensure" in inner and b"PyGILState_Ensure" not in own  # no Python in C
+    # pythonfmu's needs Python at load time (a data symbol); the signal library looks the few
+    # functions it calls up when a slave claims a buffer (tests/fmus/test_c_host.py: it loads)
+    assert b"_Py_NoneStruct" in inner and b"_Py_NoneStruct" not in own
 
 
 @needs_signal_binary
@@ -128,13 +132,34 @@ def test_switched_off_the_binary_passes_every_call_to_pythonfmu(fmu_dir, monkeyp
     instance.close()
 
 
+@needs_signal_binary
+def test_steps_taken_in_c_report_their_status_and_deliver_the_slaves_messages(fmu_dir):
+    instance = Instance(fmu_dir("HvActuator"))
+    instance.fmu.exitInitializationMode()
+    for k in range(3):
+        instance.fmu.doStep(0.005 * k, 0.005)
+    assert instance.fmu.getRealStatus(fmi2LastSuccessfulTime) == 0.015
+    assert instance.fmu.getBooleanStatus(fmi2Terminated) == fmi2False
+    with pytest.raises(FMICallException) as failed:
+        instance.fmu.doStep(0.015, 0.0)  # the actuator bank raises on a zero step
+    assert failed.value.status == fmi2Discard
+    [error] = instance.errors()  # logged by the slave, delivered by pythonfmu at once
+    assert "doStep from t = 0.015 s by 0 s failed: ValueError: dt must be positive" in error
+    assert instance.fmu.getRealStatus(fmi2LastSuccessfulTime) == 0.015
+    assert instance.fmu.getBooleanStatus(fmi2Terminated) == fmi2True
+    instance.close()
+
+
 def test_no_buffer_when_switched_off_or_the_binary_is_not_loaded(tmp_path, monkeypatch):
     resources = tmp_path / "resources"
     resources.mkdir()
     monkeypatch.delenv("HVFMU_COMPILED", raising=False)
-    assert signals.claim(str(resources), "HvVehicle", range(0, 4), range(4, 9)) is None  # absent
+    step, queue = (lambda _time, _dt: True), []
+    assert signals.claim(str(resources), "HvVehicle", range(0, 4), range(4, 9), step,
+                         queue) is None  # no binary loaded from there
     monkeypatch.setenv("HVFMU_COMPILED", "0")
-    assert signals.claim(str(resources), "HvVehicle", range(0, 4), range(4, 9)) is None
+    assert signals.claim(str(resources), "HvVehicle", range(0, 4), range(4, 9), step,
+                         queue) is None
 
 
 @needs_signal_binary
@@ -144,7 +169,8 @@ def test_the_binary_hands_no_buffer_outside_instantiation(fmu_dir):
     library = ctypes.CDLL(str(path), mode=os.RTLD_NOLOAD | os.RTLD_NOW)
     claim = getattr(library, signals.CLAIM)
     claim.restype = ctypes.c_void_p
-    assert claim(0, 4, 4, 9) is None
+    claim.argtypes = [ctypes.c_uint] * 4 + [ctypes.py_object] * 2
+    assert claim(0, 4, 4, 9, print, []) is None
     instance.close()
 
 
@@ -188,7 +214,8 @@ def test_a_shared_buffer_takes_the_signals_from_the_end_of_initialization():
         return np.arange(n_out) * 10.0
 
     assert io.step(advance, 0.0, 0.005)
-    assert seen == [[1.0, 2.0, 3.0, 4.0]]
+    buffer[:n_in] = 0.0  # the next set: the component's inputs are its own copy
+    assert [values.tolist() for values in seen] == [[1.0, 2.0, 3.0, 4.0]]
     assert buffer[n_in:].tolist() == [10.0 * k for k in range(n_out)]
 
     def fail(_time, _dt, _values):
