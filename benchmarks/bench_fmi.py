@@ -6,7 +6,7 @@ each FMU, the same component with the same inputs is stepped N times
 
 - directly: the hvfmu object's step and the reading of its outputs (what a monolithic loop does);
 - through FMI: ``fmi2SetReal`` of the inputs, ``fmi2DoStep``, ``fmi2GetReal`` of all outputs,
-  through the master's own adapter (:mod:`orchestration.fmi`: the typed ctypes functions called
+  through the master's own adapter (:mod:`orchestration.fmi`: the FMU's C functions called
   directly with the status checked, value-reference and value arrays prepared once: exactly
   the master's calls per step, the inputs copied from an array as the master copies them from
   its value store); FMI 3.0: ``fmi3SetFloat64``,
@@ -102,7 +102,7 @@ def direct_run(make: Callable[[], Callable[[float, list[float]], object]],
 
 class FmiRun:
     """One FMU instance stepped the way the master steps it (:mod:`orchestration.fmi`'s adapter:
-    the typed ctypes functions called directly, status checked, value-reference and value
+    the FMU's C functions called directly, status checked, value-reference and value
     arrays prepared once): per step set the inputs, doStep, get all Real outputs."""
 
     def __init__(self, fmu: Path, start_values: dict[str, object]) -> None:
