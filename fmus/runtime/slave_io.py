@@ -30,8 +30,8 @@ Shared signals: a subclass may hand :meth:`SlaveIO.share` the buffer its FMU's b
 the input and output Reals from after Initialization Mode (:mod:`fmus.runtime.signals`). The
 values are then copied into it at ``exitInitializationMode``, and from there on the inputs are
 read from it (the slave's ``_advance`` gets a copy as a numpy array, not a list) and the outputs
-written to it; the binary answers those get and set calls itself,
-so the values list no longer holds them.
+written to it; the binary answers those get and set calls itself, so the values list no longer
+holds them.
 """
 
 from __future__ import annotations
