@@ -195,15 +195,15 @@ pythonfmu FMUs run their Python inside the host process, in the host's Python:
 
 `python benchmarks/bench_fmi.py` steps each component directly and through the master's own
 calls (`orchestration.fmi`: set inputs, doStep, get outputs, the FMU's C functions called on
-arrays prepared once). Quiet (load 0.8), CPU time, two runs: FMI adds 2.8-3.8 us per step to
-HvActuator (13 us direct), 4.6-5.6 to HvVehicle (24), 2.7-3.0 to HvReference (2) and 5.0-5.3
-to HvController (15-16). With the signal library (above) a step is three C calls of about
-0.3 us each (the master calls them as bare function pointers) and one call into Python, the
-slave's `do_step`, whose glue adds about 1 us to the component's own step. Through pythonfmu's
-binary alone (no compiler, `HVFMU_COMPILED=0`) each of the three calls also runs pythonfmu 0.7's
-C++ layer, about 1.4 us a call (it builds Python lists of the value references and values, calls
-the slave's method by name and clears its log buffer), and FMI added 8 to 12 us per FMU
-(docs/scenarios.md, "Speed").
+arrays prepared once). CPU time, four runs at load 0.4-0.8: FMI adds 2.8-3.8 us per step to
+HvActuator (12-13 us direct), 3.6-5.6 to HvVehicle (23-24), 2.7-3.0 to HvReference (2) and
+3.7-5.3 to HvController (15-16); HvActuatorFmi3 (pythonfmu3, no signal library) 13.5-17.7. With
+the signal library (above) a step is three C calls of about 0.3 us each (the master calls them
+as bare function pointers) and one call into Python, the slave's `do_step`, whose glue adds
+about 1 us to the component's own step. Through pythonfmu's binary alone (no compiler,
+`HVFMU_COMPILED=0`) each of the three calls also runs pythonfmu 0.7's C++ layer, about 1.4 us a
+call (it builds Python lists of the value references and values, calls the slave's method by
+name and clears its log buffer), and FMI added 8 to 12 us per FMU (docs/scenarios.md, "Speed").
 
 ## Variables
 """
