@@ -6,14 +6,16 @@
  * has left Initialization Mode its input and output Reals are read and written in a buffer here:
  * fmi2SetReal of inputs and fmi2GetReal of inputs and outputs run no Python, and fmi2DoStep calls
  * the slave's do_step itself (pythonfmu's C++ layer left out). The slave shares the buffer (a
- * numpy view over it): it reads its inputs from it in doStep and writes its outputs to it. In Instantiated and Initialization Mode every call goes to pythonfmu, so parameters, start
- * values and initial outputs keep the slave's own behaviour, and the slave copies inputs and
- * outputs into the buffer when it leaves Initialization Mode.
+ * numpy view over it): it reads its inputs from it in doStep and writes its outputs to it. In
+ * Instantiated and Initialization Mode every call goes to pythonfmu, so parameters, start values
+ * and initial outputs keep the slave's own behaviour, and the slave copies inputs and outputs into
+ * the buffer when it leaves Initialization Mode.
  *
  * The slave claims the buffer while pythonfmu constructs it, inside fmi2Instantiate (or
  * fmi2Reset, which constructs a new slave): hvfmu_signals_claim names the input and output
- * ranges of value references and hands over its do_step and log queue, and returns the buffer. A slave that does not claim one (a build
- * switched off, HVFMU_COMPILED=0) leaves this library a plain pass-through.
+ * ranges of value references, hands over the slave's do_step and log queue and returns the
+ * buffer. A slave that does not claim one (a build switched off, HVFMU_COMPILED=0) leaves this
+ * library a plain pass-through.
  *
  * FMI types come from the Modelica Association's fmi2FunctionTypes.h (2-clause BSD), included
  * from fmpy's copy at build time.
@@ -111,7 +113,7 @@ static void load_inner(void) {
 #define RESOLVE(name)                                                                          \
     *(void **)&inner.name = dlsym(handle, "fmi2" #name);                                      \
     if (!inner.name) {                                                                         \
-        snprintf(load_error, sizeof load_error, "%.4096s has no fmi2" #name, path);                 \
+        snprintf(load_error, sizeof load_error, "%.4096s has no fmi2" #name, path);           \
         return;                                                                                \
     }
     INNER_FUNCTIONS(RESOLVE)
@@ -201,6 +203,8 @@ EXPORT fmi2Status fmi2Reset(fmi2Component c) {
     instance->buffer = NULL;
     instance->direct = 0;
     instance->step = instance->log_queue = NULL;
+    instance->last_time = 0.0;
+    instance->terminated = fmi2False;
     constructing = instance; /* pythonfmu constructs a new slave, which may claim anew */
     fmi2Status status = inner.Reset(instance->inner);
     constructing = NULL;
@@ -312,7 +316,7 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real time, fmi2Real step,
 
 EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
     Instance *instance = c;
-    if (instance->step && s == fmi2LastSuccessfulTime) {
+    if (instance->direct && instance->step && s == fmi2LastSuccessfulTime) { /* steps here */
         *value = instance->last_time;
         return fmi2OK;
     }
@@ -322,7 +326,7 @@ EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi
 EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s,
                                        fmi2Boolean *value) {
     Instance *instance = c;
-    if (instance->step && s == fmi2Terminated) {
+    if (instance->direct && instance->step && s == fmi2Terminated) {
         *value = instance->terminated;
         return fmi2OK;
     }

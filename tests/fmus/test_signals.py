@@ -147,6 +147,13 @@ def test_steps_taken_in_c_report_their_status_and_deliver_the_slaves_messages(fm
     assert "doStep from t = 0.015 s by 0 s failed: ValueError: dt must be positive" in error
     assert instance.fmu.getRealStatus(fmi2LastSuccessfulTime) == 0.015
     assert instance.fmu.getBooleanStatus(fmi2Terminated) == fmi2True
+    instance.fmu.reset()  # a new slave, a new buffer, a fresh status
+    instance.fmu.setupExperiment(startTime=0.0)
+    instance.fmu.enterInitializationMode()
+    instance.fmu.exitInitializationMode()
+    instance.fmu.doStep(0.0, 0.005)
+    assert instance.fmu.getRealStatus(fmi2LastSuccessfulTime) == 0.005
+    assert instance.fmu.getBooleanStatus(fmi2Terminated) == fmi2False
     instance.close()
 
 
