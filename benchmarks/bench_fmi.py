@@ -9,8 +9,7 @@ each FMU, the same component with the same inputs is stepped N times
   through the master's own adapter (:mod:`orchestration.fmi`: the FMU's C functions called
   directly with the status checked, value-reference and value arrays prepared once: exactly
   the master's calls per step, the inputs copied from an array as the master copies them from
-  its value store); FMI 3.0: ``fmi3SetFloat64``,
-  ``fmi3DoStep``, ``fmi3GetFloat64`` likewise.
+  its value store); FMI 3.0: ``fmi3SetFloat64``, ``fmi3DoStep``, ``fmi3GetFloat64`` likewise.
 
 The two are timed alternately, in CPU time of the calling thread (``time.thread_time``: the
 FMU's Python runs in it; other work on a loaded machine disturbs it less than wall time), and

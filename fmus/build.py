@@ -205,7 +205,7 @@ def build(
         for name, (source, members, _) in stale.items():
             if has_signal_binary(source):
                 try:
-                    members.update(signal_binaries(source, _binaries(source), compiler))
+                    members.update(signal_binaries(source, members, compiler))
                 except CompileError as exc:
                     raise BuildError(f"{name}: {exc}") from None
     elif uncompiled:

@@ -17,8 +17,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import subprocess
-import tempfile
 from functools import cache
 from pathlib import Path
 
@@ -54,27 +52,18 @@ def has_signal_binary(source: FmuSource) -> bool:
 
 @cache
 def _signal_library(compiler: tuple[str, ...]) -> bytes:
-    with tempfile.TemporaryDirectory(prefix="hvfmu_signals_") as scratch:
-        (Path(scratch) / _SIGNALS.name).write_bytes(_SIGNALS.read_bytes())  # a fixed file name
-        done = subprocess.run([*compiler, *_SIGNALS_FLAGS, f"-I{fmi2_headers()}", _SIGNALS.name,
-                               "-o", "signals.so", "-ldl", "-lpthread"],
-                              cwd=scratch, capture_output=True, text=True, check=False)
-        if done.returncode != 0:
-            raise library.CompileError(f"{' '.join(compiler)} failed on {_SIGNALS.name}: "
-                                       f"{done.stderr.strip()[:2000]}")
-        return (Path(scratch) / "signals.so").read_bytes()
+    return library.compile_c(_SIGNALS.read_text(encoding="utf-8"), compiler, _SIGNALS.name,
+                             _SIGNALS_FLAGS, (f"-I{fmi2_headers()}", "-ldl", "-lpthread"))
 
 
 def signal_binaries(source: FmuSource, binaries: dict[str, bytes],
                     compiler: list[str]) -> dict[str, bytes]:
-    """``binaries`` (the FMU's members ``binaries/...``) with the signal library as the FMU's
-    binary for this platform and pythonfmu's renamed beside it (``<id>.pythonfmu.so``, the name
-    ``fmus/signals.c`` loads)."""
+    """The two members that give the FMU the signal library: it as the FMU's binary for this
+    platform, and pythonfmu's binary from ``binaries`` (the FMU's members) renamed beside it
+    (``<id>.pythonfmu.so``, the name ``fmus/signals.c`` loads)."""
     own = f"binaries/{PLATFORM}/{source.model_identifier}.so"
-    members = dict(binaries)
-    members[f"binaries/{PLATFORM}/{source.model_identifier}.pythonfmu.so"] = members[own]
-    members[own] = _signal_library(tuple(compiler))
-    return members
+    return {own: _signal_library(tuple(compiler)),
+            f"binaries/{PLATFORM}/{source.model_identifier}.pythonfmu.so": binaries[own]}
 
 
 def compiled_members(source: FmuSource, compiler: list[str]) -> dict[str, bytes]:

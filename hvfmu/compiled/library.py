@@ -83,16 +83,24 @@ def c_source(functions: Sequence[ca.Function]) -> str:
 
 
 def compile_library(functions: Sequence[ca.Function], compiler: Sequence[str]) -> bytes:
-    """The shared library of ``functions`` built by ``compiler`` (deterministic: fixed file
-    names in a scratch folder)."""
-    source = c_source(functions)
+    """The shared library of ``functions`` built by ``compiler``."""
+    return compile_c(c_source(functions), compiler, _SOURCE, FLAGS, ("-lm",))
+
+
+def compile_c(source: str, compiler: Sequence[str], name: str, flags: Sequence[str],
+              arguments: Sequence[str]) -> bytes:
+    """The shared library ``compiler`` builds from the C ``source`` with ``flags``, then
+    ``arguments`` (include folders, libraries) after the file: deterministic (the source under
+    the fixed file ``name`` in a scratch folder). Raises CompileError with the compiler's
+    messages."""
     with tempfile.TemporaryDirectory(prefix="hvfmu_cc_") as scratch:
-        (Path(scratch) / _SOURCE).write_text(source, encoding="utf-8")
-        done = subprocess.run([*compiler, *FLAGS, _SOURCE, "-o", "functions.so", "-lm"],
+        (Path(scratch) / name).write_text(source, encoding="utf-8")
+        done = subprocess.run([*compiler, *flags, name, "-o", "library.so", *arguments],
                               cwd=scratch, capture_output=True, text=True, check=False)
         if done.returncode != 0:
-            raise CompileError(f"{' '.join(compiler)} failed: {done.stderr.strip()[:2000]}")
-        return (Path(scratch) / "functions.so").read_bytes()
+            raise CompileError(f"{' '.join(compiler)} failed on {name}: "
+                               f"{done.stderr.strip()[:2000]}")
+        return (Path(scratch) / "library.so").read_bytes()
 
 
 def load(path: str | Path, names: Sequence[str]) -> dict[str, ca.Function]:
