@@ -10,10 +10,8 @@ from __future__ import annotations
 
 import ctypes
 import gc
-import math
 import os
 import zipfile
-from typing import ClassVar
 
 import numpy as np
 import pytest
@@ -23,6 +21,7 @@ from fmpy.fmi2 import fmi2Discard, fmi2False, fmi2LastSuccessfulTime, fmi2Termin
 from fmus.actuator.variables import TABLE as ACTUATOR
 from fmus.compiled import SIGNALS_PLATFORM
 from fmus.runtime import signals
+from fmus.runtime.component_io import ComponentIO
 from fmus.runtime.slave_io import SlaveIO
 from hvfmu.compiled.library import find_compiler, platform_tag
 from tests.fmus.test_failures import Instance
@@ -194,11 +193,12 @@ class _Slave:
 
 
 class _IO(SlaveIO):
-    FUNCTION_PREFIX = "fmi2"
-    TYPE_NAMES: ClassVar = {"Real": "Real", "Integer": "Integer", "Boolean": "Boolean",
-                            "String": "String"}
-    PLACEHOLDERS: ClassVar = {"Real": math.nan, "Integer": 0, "Boolean": False, "String": ""}
-    ERROR, WARNING = 3, 1
+    """FMI 2.0's names and statuses (ComponentIO's), without registering with pythonfmu."""
+
+    FUNCTION_PREFIX = ComponentIO.FUNCTION_PREFIX
+    TYPE_NAMES = ComponentIO.TYPE_NAMES
+    PLACEHOLDERS = ComponentIO.PLACEHOLDERS
+    ERROR, WARNING = ComponentIO.ERROR, ComponentIO.WARNING
 
 
 def test_a_shared_buffer_takes_the_signals_from_the_end_of_initialization():
