@@ -6,7 +6,8 @@ source of truth; the one routine exchanged is CasADi's generic tensor B-spline e
 degrees and dimensions the aerodynamic database uses: bit for bit CasADi's, and several times
 faster). The compiler is ``$CC`` if set (empty or ``none``: no compiler), else the first of
 ``cc``, ``gcc``, ``clang`` on the path. ``load`` gives ``casadi.external`` functions, called like
-the originals (``Function.buffer()`` included).
+the originals (``Function.buffer()`` included). ``compile_c`` builds any C source the same way
+(the FMUs' signal library too, ``fmus/compiled.py``).
 """
 
 from __future__ import annotations
